@@ -1,0 +1,10 @@
+"""railregen: simulator for regenerative suspensions of railway vehicles."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("railregen")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree without install
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__"]
