@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
 
-.PHONY: demo test venv clean
+.PHONY: demo test venv clean clean-cache
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -22,3 +22,6 @@ test: $(BIN)/python
 
 clean:
 	rm -rf $(VENV) demo-output .pytest_cache
+
+clean-cache:
+	find src -name "*.nbi" -delete; find src -name "*.nbc" -delete

@@ -1,13 +1,229 @@
-"""Command-line interface (thin layer over the Python API)."""
+"""Command-line interface (thin layer over the Python API; design.md §1)."""
 
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
 import typer
 
 from railregen import __version__
+from railregen.errors import RailregenInputError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, help="railregen: regenerative railway suspensions.")
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  help="railregen: regenerative railway suspensions.")
+
+
+def _fail(exc: Exception) -> None:
+    typer.echo(f"error: {exc}", err=True)
+    raise typer.Exit(2)
+
+
+@app.callback()
+def main() -> None:
+    """railregen: simulate hydraulic-electric regenerative dampers of railway vehicles."""
 
 
 @app.command()
 def version() -> None:
     """Print the railregen version."""
     typer.echo(__version__)
+
+
+@app.command()
+def presets(name: Annotated[str | None, typer.Argument(help="preset to print")] = None) -> None:
+    """List the shipped damper presets, or print one (with the provenance of every value)."""
+    from railregen.config.damper import PRESETS, preset_yaml
+
+    try:
+        if name is None:
+            typer.echo("\n".join(PRESETS))
+        else:
+            typer.echo(preset_yaml(name))
+    except RailregenInputError as exc:
+        _fail(exc)
+
+
+def parse_sweep(text: str) -> np.ndarray:
+    """``START:STOP:N`` → N values from START to STOP inclusive (linear)."""
+    parts = text.split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise RailregenInputError(
+            f"--sweep-load = {text!r}: expected START:STOP:N, e.g. 5:80:16") from None
+    if not (0 < lo < hi) or not (2 <= n <= 1000):
+        raise RailregenInputError(
+            f"--sweep-load = {text!r}: need 0 < START < STOP and 2 <= N <= 1000")
+    return np.linspace(lo, hi, n)
+
+
+def parse_multisine(text: str) -> list[dict]:
+    """``A:f[:phase],...`` (metres, hertz, radians) → component mappings."""
+    comps = []
+    for item in text.split(","):
+        bits = item.split(":")
+        try:
+            if len(bits) not in (2, 3):
+                raise ValueError
+            vals = [float(b) for b in bits]
+        except ValueError:
+            raise RailregenInputError(
+                f"--multisine = {text!r}: expected AMPLITUDE_M:FREQUENCY_HZ[:PHASE_RAD],...") \
+                from None
+        comps.append({"amplitude": vals[0], "frequency": vals[1],
+                      "phase": vals[2] if len(vals) == 3 else 0.0})
+    return comps
+
+
+def build_rig_config(damper: str, config: Path | None, frequency: float, amplitude: float,
+                     cycles: int, load_resistance: float | None, multisine: str | None,
+                     duration: float, displacement_file: Path | None, transient: float | None,
+                     compressible: bool, method: str, rtol: float, sample_rate: float | None):
+    """Validated :class:`~railregen.config.rig.RigConfig` from CLI options."""
+    from railregen.config.damper import RegenerativeDamper, load_damper
+    from railregen.config.rig import rig_config_from_dict
+
+    d = load_damper(config if config is not None else damper)
+    data = d.model_dump()
+    if load_resistance is not None:
+        if not isinstance(d, RegenerativeDamper):
+            raise RailregenInputError(
+                f"--load-resistance: damper '{d.name}' is not regenerative (no load resistor)")
+        data["generator"]["load_resistance"] = load_resistance
+    if compressible:
+        if not isinstance(d, RegenerativeDamper):
+            raise RailregenInputError(f"--compressible: damper '{d.name}' is not regenerative")
+        data["cylinder"]["compressible"] = True
+    if displacement_file is not None:
+        excitation = {"kind": "file", "path": str(displacement_file)}
+    elif multisine is not None:
+        excitation = {"kind": "multisine", "components": parse_multisine(multisine),
+                      "duration": duration}
+    else:
+        excitation = {"kind": "sine", "frequency": frequency, "amplitude": amplitude,
+                      "cycles": cycles}
+    cfg = {"damper": data, "excitation": excitation,
+           "solver": {"method": method, "rtol": rtol, "sample_rate": sample_rate}}
+    if transient is not None:
+        cfg["transient"] = transient
+    return rig_config_from_dict(cfg)
+
+
+def run_rig_to_dir(cfg, out: Path, quiet: bool = False) -> dict:
+    """Simulate, write summary.json, rig.nc and plots into ``out``; return the summary."""
+    from railregen.io import write_json, write_netcdf
+    from railregen.report.plots import rig_figures
+    from railregen.rig import rig_summary, simulate_rig
+
+    ds = simulate_rig(cfg)
+    summary = rig_summary(ds)
+    out.mkdir(parents=True, exist_ok=True)
+    write_netcdf(ds, out / "rig.nc")
+    write_json(summary, out / "summary.json")
+    rig_figures(ds, out, title=cfg.damper.name)
+    if not quiet:
+        typer.echo(
+            f"{cfg.damper.name}: peak force {summary['peak_force_N']:.1f} N, mean input "
+            f"{summary['mean_input_power_W']:.2f} W, mean output "
+            f"{summary['mean_output_power_W']:.2f} W, efficiency "
+            f"{100 * summary['efficiency']:.2f} %, energy balance error "
+            f"{summary['energy_balance_error']:.1e}  -> {out}")
+    return summary
+
+
+@app.command()
+def rig(
+    damper: Annotated[str, typer.Option(help="preset: linear, bilinear, psrd, herd, "
+                                              "herd-secondary")] = "herd",
+    config: Annotated[Path | None, typer.Option(help="custom damper YAML file")] = None,
+    frequency: Annotated[float, typer.Option(help="sine frequency (Hz)")] = 1.0,
+    amplitude: Annotated[float, typer.Option(help="sine amplitude (m), at most half the "
+                                                  "stroke")] = 0.02,
+    cycles: Annotated[int, typer.Option(help="number of sine cycles")] = 10,
+    load_resistance: Annotated[float | None, typer.Option(help="external load (ohm)")] = None,
+    multisine: Annotated[str | None, typer.Option(
+        help="sum of sines A_M:F_HZ[:PHASE_RAD],... (seed 001 X(t))")] = None,
+    duration: Annotated[float, typer.Option(help="duration of a multisine run (s)")] = 10.0,
+    displacement_file: Annotated[Path | None, typer.Option(
+        help="CSV with time_s and displacement_m (or displacement_mm)")] = None,
+    transient: Annotated[float | None, typer.Option(
+        help="start-up excluded from statistics: cycles (sine) or seconds")] = None,
+    compressible: Annotated[bool, typer.Option(help="oil compressibility in the chambers")] =
+        False,
+    method: Annotated[str, typer.Option(help="fast (compiled TR-BDF2) or reference "
+                                             "(scipy Radau)")] = "fast",
+    rtol: Annotated[float, typer.Option(help="relative tolerance")] = 1e-4,
+    sample_rate: Annotated[float | None, typer.Option(help="output sampling (Hz)")] = None,
+    sweep_load: Annotated[str | None, typer.Option(
+        help="sweep the load resistance START:STOP:N (ohm)")] = None,
+    out: Annotated[Path, typer.Option(help="output directory")] = Path("rig-output"),
+) -> None:
+    """Drive one damper on a virtual test rig; write summary.json, rig.nc and plots."""
+    try:
+        cfg = build_rig_config(damper, config, frequency, amplitude, cycles, load_resistance,
+                               multisine, duration, displacement_file, transient, compressible,
+                               method, rtol, sample_rate)
+        resistances = parse_sweep(sweep_load) if sweep_load is not None else None
+        if resistances is None:
+            run_rig_to_dir(cfg, out)
+        else:
+            run_load_sweep(cfg, resistances, out)
+    except RailregenInputError as exc:
+        _fail(exc)
+
+
+def run_load_sweep(cfg, resistances, out: Path):
+    """Load-resistance sweep with a progress bar; writes load_sweep.{nc,json,png}."""
+    from rich.progress import Progress
+
+    from railregen.io import write_json, write_netcdf
+    from railregen.report.plots import load_sweep_figure
+    from railregen.rig import sweep_load_resistance
+
+    out.mkdir(parents=True, exist_ok=True)
+    with Progress(transient=True, disable=not sys.stderr.isatty()) as bar:
+        task = bar.add_task("load sweep", total=len(resistances))
+        sweep = sweep_load_resistance(cfg, resistances,
+                                      progress=lambda i, n: bar.update(task, completed=i))
+    write_netcdf(sweep, out / "load_sweep.nc")
+    table = {k: sweep[k].values.tolist() for k in sweep.data_vars}
+    table["load_resistance_ohm"] = sweep["load_resistance"].values.tolist()
+    best = int(np.argmax(sweep["mean_output_power_W"].values))
+    write_json({"sweep": table, "best_load_resistance_ohm": table["load_resistance_ohm"][best],
+                "railregen_version": __version__, "config": json.loads(sweep.attrs["config"])},
+               out / "load_sweep.json")
+    load_sweep_figure(sweep, out, title=cfg.damper.name)
+    typer.echo(f"{cfg.damper.name}: most power {table['mean_output_power_W'][best]:.2f} W at "
+               f"{table['load_resistance_ohm'][best]:.3g} ohm  -> {out}")
+    return sweep
+
+
+@app.command()
+def demo(out: Annotated[Path, typer.Option(help="output directory")] = Path("demo-output")
+         ) -> None:
+    """The main demonstration: regenerative dampers on the virtual test rig, with a report."""
+    from railregen.demo import run_demo
+
+    try:
+        path = run_demo(out)
+    except RailregenInputError as exc:
+        _fail(exc)
+    typer.echo(f"report: {path}")
+
+
+def _register_optional() -> None:
+    """Commands of other modules (kept in their own packages)."""
+    try:
+        from railregen.track.cli import track
+    except ImportError:  # pragma: no cover
+        return
+    app.command("track")(track)
+
+
+_register_optional()

@@ -1,0 +1,1 @@
+"""Validated configuration (pydantic models) and shipped presets."""

@@ -1,0 +1,233 @@
+"""Hydraulic component laws of the regenerative damper (pure functions, SI units).
+
+All pressures are gauge pressures relative to the oil tank [Pa] unless a name ends in ``_abs``.
+Every function is ``numba.njit`` compiled so that it can be called from the compiled right-hand
+side of the rig and of the vehicle model; the same functions are callable from Python.
+"""
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def regularised_sqrt(dp, p_transition):
+    """Signed square-root law with a laminar (linear) core.
+
+    ``g(dp) = dp / (dp**2 + p_t**2)**(1/4)`` tends to ``sign(dp)·sqrt(|dp|)`` for
+    ``|dp| >> p_t`` and is linear with slope ``1/sqrt(p_t)`` at ``dp = 0``. It is strictly
+    increasing, so flow networks built from it have a unique solution; this removes the infinite
+    slope of the turbulent orifice law at zero flow (the numerical-stiffness trap named in
+    design.md §3).
+
+    Parameters
+    ----------
+    dp : float
+        Pressure difference [Pa].
+    p_transition : float
+        Transition pressure of the laminar core [Pa], > 0.
+
+    Returns
+    -------
+    float
+        ``g`` [Pa^0.5].
+    """
+    return dp / (dp * dp + p_transition * p_transition) ** 0.25
+
+
+@njit(cache=True)
+def softplus(y, width):
+    """Smooth ``max(y, 0)``: ``width·ln(1 + exp(y/width))`` and its derivative."""
+    r = y / width
+    if r > 40.0:
+        return y, 1.0
+    if r < -40.0:
+        e = math.exp(r)
+        return width * e, e
+    e = math.exp(r)
+    return width * math.log1p(e), e / (1.0 + e)
+
+
+@njit(cache=True)
+def valve_opening(y, width):
+    """Smooth one-sided opening ``y³/(y² + a²)`` for ``y > 0``, exactly 0 for ``y <= 0``.
+
+    C² at ``y = 0``, strictly increasing for ``y > 0`` and ``→ y − a²/y`` (no offset) far above.
+    Returns the value and its derivative.
+    """
+    if y <= 0.0:
+        return 0.0, 0.0
+    a2 = width * width
+    r = y * y + a2
+    return y * y * y / r, (y**4 + 3.0 * a2 * y * y) / (r * r)
+
+
+@njit(cache=True)
+def check_valve_flow(dp, flow_coefficient, cracking_pressure, p_transition, leakage_conductance):
+    """Flow through a check valve (seed 001 §2.1(2): ``Q_cv = C_cv·sqrt(ΔP_cv)`` above cracking).
+
+    Seed 001 writes ``Q_cv = C_cv·sqrt(ΔP_cv/ρ)`` with ``C_cv = K·A_cv``; seed 002 Table 2 gives
+    the lumped check-valve constant ``D_C = 2.533e-6``. railregen uses one lumped coefficient
+    ``C_cv`` [m³/(s·Pa^0.5)] (``= K·A_cv/sqrt(ρ)`` in seed 001's notation, ``= D_C`` in seed 002's).
+    The opening above the cracking pressure is smoothed over ``p_transition``
+    (:func:`valve_opening` of ``ΔP − P_crack``, then the regularised square root), so that the
+    flow is a C², increasing function of ``ΔP``; below cracking the valve passes only a small
+    laminar leakage (never forward flow against the pressure),
+    which keeps the rectifier-bridge network well posed with the piston at rest.
+
+    Parameters
+    ----------
+    dp : float
+        Inlet minus outlet pressure [Pa].
+    flow_coefficient : float
+        ``C_cv`` [m³/(s·Pa^0.5)].
+    cracking_pressure : float
+        Opening pressure [Pa], >= 0.
+    p_transition : float
+        Smoothing pressure of the opening law [Pa].
+    leakage_conductance : float
+        Leakage conductance of the closed valve [m³/(s·Pa)].
+
+    Returns
+    -------
+    float
+        Volume flow from inlet to outlet [m³/s].
+    """
+    y, _ = valve_opening(dp - cracking_pressure, p_transition)
+    return leakage_conductance * dp + flow_coefficient * regularised_sqrt(y, p_transition)
+
+
+@njit(cache=True)
+def check_valve_flow_slope(dp, flow_coefficient, cracking_pressure, p_transition,
+                           leakage_conductance):
+    """Derivative ``dQ/d(dp)`` of :func:`check_valve_flow` [m³/(s·Pa)]."""
+    y, dy = valve_opening(dp - cracking_pressure, p_transition)
+    a2 = p_transition * p_transition
+    r = y * y + a2
+    return leakage_conductance + flow_coefficient * dy * (0.5 * y * y + a2) / r ** 1.25
+
+
+@njit(cache=True)
+def laminar_pipe_resistance(length, diameter, viscosity):
+    """Laminar Darcy–Weisbach pipe resistance ``ΔP/Q`` [Pa·s/m³].
+
+    Seed 001 §2.1(3): ``ΔP_pl = λ·ρv²/2`` with ``λ = f·L/D`` and ``f = 64/Re`` gives
+    ``ΔP_pl = 32·μ·L·v/D²``; with ``v = 4Q/(πD²)`` this is ``ΔP_pl = 128·μ·L·Q/(π·D⁴)``
+    (Hagen–Poiseuille). Seed 001 prints ``32·σ·ρ·v·L/D²`` with σ the kinematic viscosity, which is
+    the same since ``μ = σ·ρ``.
+
+    Parameters
+    ----------
+    length, diameter : float
+        Pipe length and inner diameter [m].
+    viscosity : float
+        Dynamic viscosity μ [Pa·s].
+    """
+    if length <= 0.0:
+        return 0.0
+    return 128.0 * viscosity * length / (math.pi * diameter**4)
+
+
+@njit(cache=True)
+def pipe_reynolds(flow, diameter, density, viscosity):
+    """Reynolds number ``Re = ρ·v·D/μ`` of a pipe flow (seed 001 §2.1(3)) [-]."""
+    if diameter <= 0.0:
+        return 0.0
+    v = 4.0 * abs(flow) / (math.pi * diameter * diameter)
+    return density * v * diameter / viscosity
+
+
+# --- accumulators ------------------------------------------------------------------------------
+# Accumulator state: oil volume V [m³] held in the accumulator. V < 0 is the piston or bladder
+# pressed against its empty stop, modelled as a very stiff linear compliance ``P_pre + K_stop·V``.
+# The corner between stop and gas (or spring) law is smoothed over the stop travel
+# ``δ = P_pre/K_stop`` with a softplus ``s(V)`` of the volume, built from the stored energy
+# ``E(V) = E_law(s) + P_pre·(V − s) + K_stop·(V − s)²/2`` so that pressure ``P = dE/dV`` and energy
+# stay exactly consistent (the energy balance closes) and ``P(V)`` is smooth and increasing; an
+# exact corner makes the solution slide along a kink when the line sits at the preload, which
+# stalls any integrator.
+
+
+@njit(cache=True)
+def _gas_law(volume, capacity, preload_gauge, exponent, atmospheric):
+    """Polytropic gas pressure (gauge) and stored energy for ``0 <= V < V_ac``."""
+    v_gas = max(capacity - volume, 1e-6 * capacity)
+    p0 = preload_gauge + atmospheric
+    p_abs = p0 * (capacity / v_gas) ** exponent
+    if abs(exponent - 1.0) < 1e-12:
+        e_abs = p0 * capacity * math.log(capacity / v_gas)
+    else:
+        e_abs = p0 * capacity**exponent * (v_gas ** (1.0 - exponent)
+                                           - capacity ** (1.0 - exponent)) / (exponent - 1.0)
+    return p_abs - atmospheric, e_abs - atmospheric * volume
+
+
+@njit(cache=True)
+def _spring_law(volume, capacity, preload_gauge, compliance, stop_stiffness):
+    """Spring accumulator pressure and energy for ``V >= 0`` (stiff full stop beyond capacity)."""
+    if volume <= capacity:
+        return preload_gauge + volume / compliance, preload_gauge * volume + 0.5 * volume**2 / \
+            compliance
+    dv = volume - capacity
+    p_full = preload_gauge + capacity / compliance
+    e_full = preload_gauge * capacity + 0.5 * capacity**2 / compliance
+    return p_full + stop_stiffness * dv, e_full + p_full * dv + 0.5 * stop_stiffness * dv * dv
+
+
+@njit(cache=True)
+def _with_empty_stop(volume, law_p, law_e, s, ds, preload_gauge, stop_stiffness):
+    """Blend a law evaluated at ``s = softplus(V)`` with the empty stop (see module notes)."""
+    gap = volume - s
+    p = law_p * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
+    e = law_e + preload_gauge * gap + 0.5 * stop_stiffness * gap * gap
+    return p, e
+
+
+@njit(cache=True)
+def gas_accumulator_state(volume, capacity, preload_gauge, polytropic_exponent, atmospheric,
+                          stop_stiffness):
+    """Oil-side gauge pressure [Pa] and stored energy [J] of a gas-charged accumulator.
+
+    Seed 002 eq. 4: for ``P > P_pc`` the stored oil volume is
+    ``V_acf = V_ac·(1 − (P_pc/P)^{1/k})``, i.e. the polytropic law ``P·(V_ac − V)^k =
+    P_pc·V_ac^k``, inverted here for P. The polytropic law holds for absolute pressures; the seed's
+    preload of 20 bar is read as gauge and converted with the atmospheric pressure.
+    Differentiating gives seed 002 eq. 3, ``dP/dt = k·P·Q_ac/(V_ac − V_acf)``, which is what
+    integrating ``dV/dt = Q_ac`` reproduces. The energy is ``E(V) = ∫_0^V P_gauge dV'``:
+    ``P_pc,abs·V_ac^k·[(V_ac−V)^{1−k} − V_ac^{1−k}]/(k−1) − P_atm·V`` (``k = 1``: logarithm).
+
+    Parameters
+    ----------
+    volume : float
+        Oil volume in the accumulator [m³]; negative means empty and pressed on its stop.
+    capacity : float
+        Gas capacity ``V_ac`` [m³].
+    preload_gauge : float
+        Precharge ``P_pc`` [Pa gauge].
+    polytropic_exponent : float
+        ``k_ac`` [-] (1.4 adiabatic nitrogen, 1.0 isothermal).
+    atmospheric : float
+        Atmospheric pressure [Pa].
+    stop_stiffness : float
+        Pressure per oil volume of the empty-stop compliance [Pa/m³].
+    """
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    lp, le = _gas_law(s, capacity, preload_gauge, polytropic_exponent, atmospheric)
+    return _with_empty_stop(volume, lp, le, s, ds, preload_gauge, stop_stiffness)
+
+
+@njit(cache=True)
+def spring_accumulator_state(volume, capacity, preload_gauge, compliance, stop_stiffness):
+    """Oil-side gauge pressure [Pa] and stored energy [J] of a spring-loaded accumulator.
+
+    Seed 001 §2.1(5) writes the volume change ``V_slac = A_change·(x + β·ΔP)``: the oil volume is
+    the accumulator piston area times its travel, and the travel grows linearly with pressure
+    through the spring. railregen uses the equivalent linear law ``V = C_s·(P − P_pre)`` with the
+    compliance ``C_s = A_change·β`` [m³/Pa] (β read as travel per pressure), between an empty stop
+    (V = 0) and a full stop (V = capacity).
+    """
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    lp, le = _spring_law(s, capacity, preload_gauge, compliance, stop_stiffness)
+    return _with_empty_stop(volume, lp, le, s, ds, preload_gauge, stop_stiffness)

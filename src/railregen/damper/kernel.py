@@ -1,0 +1,80 @@
+"""Dispatch over damper kinds for compiled callers (rig and vehicle right-hand sides)."""
+
+import numpy as np
+from numba import njit
+from scipy.optimize import brentq
+
+from railregen.damper import layout as L
+from railregen.damper.conventional import conventional_eval, conventional_stored_energy
+from railregen.damper.regenerative import (
+    accumulator_state,
+    regenerative_eval,
+    regenerative_stored_energy,
+)
+
+
+@njit(cache=True)
+def damper_eval(p, z, x, v, dz, y):
+    """Evaluate any damper: fills ``dz`` (its states' derivatives) and ``y`` (outputs)."""
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        regenerative_eval(p, z, x, v, dz, y)
+    else:
+        conventional_eval(p, z, x, v, dz, y)
+
+
+@njit(cache=True)
+def damper_stored_energy(p, z, x):
+    """Energy stored inside any damper [J]."""
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        return regenerative_stored_energy(p, z, x)
+    return conventional_stored_energy(p, z, x)
+
+
+def n_states(p: np.ndarray) -> int:
+    """Number of internal states of the damper described by ``p``."""
+    kind = int(p[L.KIND])
+    if kind == L.REGENERATIVE:
+        return L.NZ_REGEN
+    return 1 if p[L.K_SERIES] > 0.0 else 0
+
+
+def state_names(p: np.ndarray) -> tuple[str, ...]:
+    """Names of the damper's internal states, in state-vector order."""
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        return ("p_line", "v_accumulator", "omega", "current", "p_cap_state", "p_rod_state")
+    return ("x_element",) if p[L.K_SERIES] > 0.0 else ()
+
+
+def state_scales(p: np.ndarray) -> np.ndarray:
+    """Typical magnitude of each state, used as absolute tolerance scale by the integrator."""
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        v_scale = max(p[L.ACC_CAPACITY], 1e-5) if int(p[L.ACC_KIND]) else 1.0
+        return np.array([1e6, v_scale, 100.0, 1.0, 1e6, 1e6])
+    return np.array([1e-3]) if p[L.K_SERIES] > 0.0 else np.zeros(0)
+
+
+def initial_state(p: np.ndarray, x0: float) -> np.ndarray:
+    """Rest state at extension ``x0``: circuit at tank pressure, accumulator on its preload.
+
+    The accumulator starts empty and in equilibrium with the line at tank pressure, which puts the
+    piston against its stop at the (tiny, negative) volume where its pressure is zero.
+    """
+    n = n_states(p)
+    z = np.zeros(n)
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        if int(p[L.ACC_KIND]) != L.ACC_NONE:
+            z[L.S_V_ACC] = brentq(lambda vol: accumulator_state(p, vol)[0],
+                                  -10.0 * max(p[L.ACC_PRELOAD], 1e4) / p[L.ACC_STOP], 0.0,
+                                  xtol=1e-30, rtol=1e-15)
+    elif n == 1:
+        z[0] = x0
+    return z
+
+
+@njit(cache=True)
+def stored_energy_series(p, states, displacement):
+    """:func:`damper_stored_energy` for every row of a state history [J]."""
+    out = np.empty(states.shape[0])
+    for k in range(states.shape[0]):
+        out[k] = damper_stored_energy(p, states[k], displacement[k])
+    return out

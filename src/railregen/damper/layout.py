@@ -1,0 +1,128 @@
+"""Flat-array layout shared by the compiled damper kernels.
+
+A damper is handed to compiled code as one float64 parameter vector ``p`` (indices below), a slice
+of the global state vector ``z`` and an output vector ``y`` of fixed length :data:`NY`. The same
+layout serves the test rig and the vehicle model, so both run exactly the same physics.
+"""
+
+# damper kinds (p[KIND])
+LINEAR = 0
+BILINEAR = 1
+REGENERATIVE = 2
+KIND_NAMES = ("linear", "bilinear", "regenerative")
+
+# accumulator kinds (p[ACC_KIND])
+ACC_NONE = 0
+ACC_GAS = 1
+ACC_SPRING = 2
+
+# --- parameter vector -------------------------------------------------------------------------
+KIND = 0
+STROKE = 1
+# linear / bilinear (Maxwell) conventional damper
+C_LOW = 2          # damping below knee velocity [N·s/m]
+C_HIGH = 3         # damping above knee velocity [N·s/m]
+V_KNEE = 4         # knee velocity [m/s]
+K_SERIES = 5       # series (joint) stiffness [N/m]; 0 = rigid
+# regenerative damper: cylinder
+A_CAP = 10         # piston (rod-free, cap side) area A_A [m²]
+A_ROD = 11         # annulus (rod side) area A_B [m²]
+F_SEAL = 12        # seal + wall friction F_sf + F_wf [N]
+V_SEAL = 13        # velocity scale of the friction regularisation [m/s]
+COMPRESSIBLE = 14  # 1: chamber pressures are states (bulk modulus), 0: incompressible
+BULK_MODULUS = 15  # effective bulk modulus of oil in the chambers [Pa]
+V_DEAD = 16        # dead volume of each chamber at the end of stroke [m³]
+# fluid and pipes
+DENSITY = 17
+VISCOSITY = 18     # dynamic viscosity [Pa·s]
+R_PIPE = 19        # laminar resistance of each chamber line [Pa·s/m³]
+PIPE_D = 20        # line diameter [m] (for the Reynolds number output)
+# check valves (rectifier bridge, four identical valves)
+CV_COEFF = 21
+CV_CRACK = 22
+CV_PTRANS = 23
+CV_LEAK = 24
+# high-pressure line (bridge outlet, motor inlet, accumulator port)
+V_LINE = 25
+BULK_LINE = 26
+# accumulator
+ACC_KIND = 27
+ACC_PORT = 28      # port constant C_ac [m³/(s·Pa^0.5)]
+ACC_PTRANS = 29
+ACC_CAPACITY = 30  # V_ac [m³]
+ACC_PRELOAD = 31   # gauge [Pa]
+ACC_EXPONENT = 32  # k_ac
+ACC_COMPLIANCE = 33  # spring accumulator C_s [m³/Pa]
+ACC_STOP = 34      # end-stop stiffness [Pa/m³]
+P_ATM = 35
+# hydraulic motor
+DISPLACEMENT = 36  # D_M [m³/rev]
+ETA_MECH = 37
+ETA_VOL = 38
+F_HM = 39          # internal hydraulic resistance f_hm [Pa·s/m³] (seed 001 P_hm)
+T_FRICTION = 40    # Coulomb friction torque T_rf [N·m]
+W_FRICTION = 41    # regularisation speed of the friction torque [rad/s]
+B_VISCOUS = 42     # viscous shaft friction [N·m·s]
+P_LEAK_SCALE = 43  # pressure scale that turns leakage direction with pressure [Pa]
+# shaft and generator
+INERTIA = 44       # J_t [kg·m²]
+K_TORQUE = 45      # K_T [N·m/A]
+K_EMF = 46         # K_E [V·s/rad]
+INDUCTANCE = 47    # L_G [H]
+R_INTERNAL = 48    # R_in [Ω]
+R_LOAD = 49        # R_B / R_ex [Ω]
+NP = 50
+
+# --- state slots of a regenerative damper -------------------------------------------------------
+S_P_LINE = 0
+S_V_ACC = 1
+S_OMEGA = 2
+S_CURRENT = 3
+S_P_CAP = 4
+S_P_ROD = 5
+NZ_REGEN = 6
+
+# --- outputs --------------------------------------------------------------------------------------
+# name, unit, description
+OUTPUTS = (
+    ("force", "N", "damper force, tension positive (resists extension)"),
+    ("p_cap", "Pa", "gauge pressure in the rod-free (piston) chamber A"),
+    ("p_rod", "Pa", "gauge pressure in the rod chamber B"),
+    ("p_line", "Pa", "gauge pressure of the high-pressure line (motor inlet)"),
+    ("p_accumulator", "Pa", "accumulator oil-side gauge pressure"),
+    ("q_delivered", "m3/s", "flow delivered by the rectifier bridge to the high-pressure line"),
+    ("q_motor", "m3/s", "flow through the hydraulic motor including leakage"),
+    ("q_accumulator", "m3/s", "flow into the accumulator"),
+    ("omega", "rad/s", "motor/generator shaft speed"),
+    ("current", "A", "generator current"),
+    ("voltage_load", "V", "voltage across the external load"),
+    ("motor_torque", "N*m", "hydraulic motor output torque"),
+    ("p_min_abs", "Pa", "lowest absolute chamber pressure (cavitation if near 0)"),
+    ("reynolds", "1", "largest line Reynolds number (laminar law valid below ~2300)"),
+    ("power_in", "W", "mechanical input power F*v"),
+    ("loss_check_valves", "W", "power lost in the four check valves"),
+    ("loss_pipes", "W", "power lost in the lines (laminar Darcy-Weisbach)"),
+    ("loss_motor_volumetric", "W", "motor leakage loss (volumetric efficiency)"),
+    ("loss_motor_hydraulic", "W", "motor internal flow loss f_hm*q^2"),
+    ("loss_motor_mechanical", "W", "motor torque loss (mechanical efficiency)"),
+    ("loss_shaft_friction", "W", "shaft friction (T_rf, viscous)"),
+    ("loss_seal_friction", "W", "cylinder seal and wall friction"),
+    ("loss_accumulator_port", "W", "accumulator port throttling"),
+    ("loss_generator_copper", "W", "copper loss I^2*R_in"),
+    ("loss_generator_conversion", "W", "(K_T-K_E)*I*omega, zero for an ideal PM machine"),
+    ("loss_conventional", "W", "dissipation of a conventional (viscous) damper"),
+    ("compressibility_residual", "W", "non-conservative part of the linear bulk-modulus law"),
+    ("power_out", "W", "electrical output power I^2*R_load"),
+)
+NY = len(OUTPUTS)
+Y = {name: i for i, (name, _, _) in enumerate(OUTPUTS)}
+# integer constants Y_<NAME> for compiled code (numba freezes module-level ints)
+for _name, _i in Y.items():
+    globals()[f"Y_{_name.upper()}"] = _i
+Y_FORCE = Y["force"]
+Y_POWER_IN = Y["power_in"]
+Y_POWER_OUT = Y["power_out"]
+# power channels integrated to energies by the solver (same quadrature as the states)
+POWER_FIRST = Y_POWER_IN
+POWER_LAST = Y_POWER_OUT  # inclusive
+LOSS_NAMES = tuple(n for n, _, _ in OUTPUTS[POWER_FIRST + 1:POWER_LAST])

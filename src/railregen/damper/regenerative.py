@@ -1,0 +1,318 @@
+"""Hydraulic–electric regenerative damper: PSRD (seed 001 §2.1) and HERD (seed 002 §2.2).
+
+Circuit: cylinder (chambers A rod-free, B rod side) → laminar line per chamber → rectifier bridge of
+four check valves (tank → chamber, chamber → high-pressure line) → high-pressure line with an
+accumulator (gas-charged, spring-loaded or none) → hydraulic motor → tank; the motor drives a DC
+permanent-magnet generator feeding the external load resistor.
+
+Formulation (design.md §3, "choose formulations that are well posed"):
+
+* incompressible chambers (default, as both seeds): each chamber's outflow is ``A·|v|`` and the
+  bridge-port pressure is the unique root of a strictly monotone flow balance (check valves carry a
+  tiny leakage, so the root exists also at rest). Optional compressible chambers make ``p_A``,
+  ``p_B`` states with ``dp/dt = β/V·(Q_in − dV/dt)``;
+* the high-pressure line has a physical compliance (line volume / effective bulk modulus), so that
+  the line pressure is a state and the circuit without accumulator (seed 002's secondary HERD) is
+  well posed; the stiff accumulator port and line compliance call for the implicit integrator of
+  :mod:`railregen.solver.integrators`;
+* shaft speed and current are states (``J_t > 0``, ``L_G > 0``); ``L_G = 0`` makes the current
+  algebraic and ``J_t = L_G = 0`` the whole motor–generator algebraic (the quasi-static limit of
+  seed 002 eq. 8).
+"""
+
+import math
+
+from numba import njit
+
+from railregen.damper import layout as L
+from railregen.damper.electrics import (
+    friction_torque,
+    motor_ideal_flow,
+    motor_leakage_flow,
+    motor_torque,
+)
+from railregen.damper.hydraulics import (
+    check_valve_flow,
+    check_valve_flow_slope,
+    gas_accumulator_state,
+    regularised_sqrt,
+    spring_accumulator_state,
+)
+
+
+@njit(cache=True)
+def _port_residual(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak):
+    """Flow balance at a bridge port (pipe inflow + tank valve − line valve) and its slope."""
+    q_tank = check_valve_flow(-p, c, crack, ptr, leak)
+    q_line = check_valve_flow(p - p_line, c, crack, ptr, leak)
+    slope = -check_valve_flow_slope(-p, c, crack, ptr, leak) - check_valve_flow_slope(
+        p - p_line, c, crack, ptr, leak)
+    if q_fixed == q_fixed:  # incompressible: pipe carries the prescribed chamber outflow
+        g = q_fixed + q_tank - q_line
+    else:  # compressible: pipe flow driven by chamber pressure
+        g = (p_chamber - p) / r_pipe + q_tank - q_line
+        slope -= 1.0 / r_pipe
+    return g, slope
+
+
+@njit(cache=True)
+def solve_port_pressure(q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak):
+    """Pressure at a rectifier-bridge port from its flow balance (safeguarded Newton).
+
+    Solves ``q_pipe + Q_cv(0 − p) − Q_cv(p − p_line) = 0`` for ``p`` where ``q_pipe`` is the
+    chamber outflow (incompressible: ``q_fixed``; compressible: pass ``q_fixed = NaN`` and the pipe
+    flow is ``(p_chamber − p)/r_pipe``). The residual is strictly decreasing, so the root is unique;
+    Newton steps are kept inside a bracket and replaced by bisection when they leave it.
+    """
+    lo = min(0.0, p_line)
+    hi = max(0.0, p_line)
+    qmag = abs(q_fixed) if q_fixed == q_fixed else abs(p_chamber - p_line) / r_pipe + abs(
+        p_chamber) / r_pipe
+    step = crack + (qmag / c) ** 2 + ptr + 1.0
+    g_lo, _ = _port_residual(lo, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+    while g_lo <= 0.0:
+        lo -= step
+        step *= 4.0
+        g_lo, _ = _port_residual(lo, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+    step = crack + (qmag / c) ** 2 + ptr + 1.0
+    g_hi, _ = _port_residual(hi, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+    while g_hi >= 0.0:
+        hi += step
+        step *= 4.0
+        g_hi, _ = _port_residual(hi, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+    p = 0.5 * (lo + hi)
+    for _ in range(200):
+        g, s = _port_residual(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+        if g > 0.0:
+            lo = p
+        else:
+            hi = p
+        p_new = p - g / s
+        if not (lo < p_new < hi):
+            p_new = 0.5 * (lo + hi)
+        if abs(p_new - p) <= 1e-10 * (1.0 + abs(p)) or hi - lo <= 1e-10 * (1.0 + abs(p)):
+            return p_new
+        p = p_new
+    return p
+
+
+@njit(cache=True)
+def _shaft_residual(omega, p, p_line, current_fixed):
+    """Torque balance of a massless shaft (J_t = 0); current algebraic when L_G = 0."""
+    q_i = motor_ideal_flow(omega, p[L.DISPLACEMENT])
+    p_eff = p_line - p[L.F_HM] * q_i
+    t_i = p[L.DISPLACEMENT] * p_eff / (2.0 * math.pi)
+    t_m = motor_torque(t_i, omega, p[L.ETA_MECH])
+    if current_fixed == current_fixed:
+        current = current_fixed
+    else:
+        current = p[L.K_EMF] * omega / (p[L.R_INTERNAL] + p[L.R_LOAD])
+    return t_m - p[L.K_TORQUE] * current - friction_torque(
+        omega, p[L.T_FRICTION], p[L.W_FRICTION], p[L.B_VISCOUS])
+
+
+@njit(cache=True)
+def solve_quasistatic_speed(p, p_line, current_fixed):
+    """Shaft speed of a massless motor–generator shaft (bisection on a decreasing residual)."""
+    r = p[L.R_INTERNAL] + p[L.R_LOAD]
+    w_scale = abs(p_line) * p[L.DISPLACEMENT] / (2.0 * math.pi) * r / (
+        p[L.K_TORQUE] * p[L.K_EMF]) + 1.0
+    lo = -w_scale
+    hi = w_scale
+    while _shaft_residual(lo, p, p_line, current_fixed) < 0.0:
+        lo *= 2.0
+    while _shaft_residual(hi, p, p_line, current_fixed) > 0.0:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if _shaft_residual(mid, p, p_line, current_fixed) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-13 * (1.0 + abs(mid)):
+            break
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True)
+def accumulator_state(p, volume):
+    """Oil-side gauge pressure [Pa] and stored energy [J] of the configured accumulator."""
+    kind = int(p[L.ACC_KIND])
+    if kind == L.ACC_GAS:
+        return gas_accumulator_state(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
+                                     p[L.ACC_EXPONENT], p[L.P_ATM], p[L.ACC_STOP])
+    if kind == L.ACC_SPRING:
+        return spring_accumulator_state(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
+                                        p[L.ACC_COMPLIANCE], p[L.ACC_STOP])
+    return 0.0, 0.0
+
+
+@njit(cache=True)
+def chamber_volumes(p, x):
+    """Volumes of chambers A and B [m³] at extension ``x`` measured from mid-stroke."""
+    half = 0.5 * p[L.STROKE]
+    v_a = p[L.V_DEAD] + p[L.A_CAP] * (half + x)
+    v_b = p[L.V_DEAD] + p[L.A_ROD] * (half - x)
+    return max(v_a, p[L.V_DEAD] * 1e-3), max(v_b, p[L.V_DEAD] * 1e-3)
+
+
+@njit(cache=True)
+def regenerative_eval(p, z, x, v, dz, y):
+    """Right-hand side and outputs of the regenerative damper.
+
+    Parameters
+    ----------
+    p : ndarray
+        Parameter vector (layout :mod:`railregen.damper.layout`).
+    z : ndarray
+        The damper's 6 states ``[p_line, V_acc, ω, I, p_A, p_B]`` [Pa, m³, rad/s, A, Pa, Pa].
+    x, v : float
+        Extension from mid-stroke [m] and extension rate [m/s] across the damper.
+    dz : ndarray
+        Output: state derivatives.
+    y : ndarray
+        Output: the channels of :data:`railregen.damper.layout.OUTPUTS`.
+
+    Notes
+    -----
+    Damping force (seed 001 eq. F_D, seed 002 §2.2.2): ``F = p_B·A_B − p_A·A_A + F_seal`` with the
+    chamber pressures produced by the whole circuit — check-valve drops (seed 001 §2.1(2)), line
+    drops (§2.1(3)), motor pressure (seed 002 eq. 8 without its quasi-static approximation),
+    accumulator (eqs 3–4). In the quasi-static limit this reduces to seed 002 eq. 12 with the
+    piston area squared, ``F = 4π²·η_V·K_T·K_E·A_i²·v/(D_M²·η_M·(R_in + R_B))`` (the printed eq. 12
+    has ``A_i`` to the first power and is dimensionally a pressure, not a force).
+    """
+    for i in range(y.shape[0]):
+        y[i] = 0.0
+    a_a = p[L.A_CAP]
+    a_b = p[L.A_ROD]
+    c = p[L.CV_COEFF]
+    crack = p[L.CV_CRACK]
+    ptr = p[L.CV_PTRANS]
+    leak = p[L.CV_LEAK]
+    r_pipe = p[L.R_PIPE]
+    p_line = z[L.S_P_LINE]
+    nan = math.nan
+
+    # --- cylinder and rectifier bridge -------------------------------------------------------
+    v_a, v_b = chamber_volumes(p, x)
+    if p[L.COMPRESSIBLE] > 0.5:
+        pa = z[L.S_P_CAP]
+        pb = z[L.S_P_ROD]
+        if r_pipe > 0.0:
+            port_a = solve_port_pressure(nan, pa, r_pipe, p_line, c, crack, ptr, leak)
+            port_b = solve_port_pressure(nan, pb, r_pipe, p_line, c, crack, ptr, leak)
+            qa = (pa - port_a) / r_pipe
+            qb = (pb - port_b) / r_pipe
+        else:
+            port_a = pa
+            port_b = pb
+            qa = check_valve_flow(pa - p_line, c, crack, ptr, leak) - check_valve_flow(
+                -pa, c, crack, ptr, leak)
+            qb = check_valve_flow(pb - p_line, c, crack, ptr, leak) - check_valve_flow(
+                -pb, c, crack, ptr, leak)
+        beta = p[L.BULK_MODULUS]
+        dz[L.S_P_CAP] = beta / v_a * (-qa - a_a * v)
+        dz[L.S_P_ROD] = beta / v_b * (-qb + a_b * v)
+        # linear bulk-modulus law with varying volume is not exactly conservative
+        y[L.Y_COMPRESSIBILITY_RESIDUAL] = -0.5 * (pa * pa * a_a * v - pb * pb * a_b * v) / beta
+    else:
+        qa = -a_a * v  # outflow of chamber A (compression, v < 0, pushes oil out)
+        qb = a_b * v
+        port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+        port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+        pa = port_a + r_pipe * qa
+        pb = port_b + r_pipe * qb
+        dz[L.S_P_CAP] = 0.0
+        dz[L.S_P_ROD] = 0.0
+    q1 = check_valve_flow(port_a - p_line, c, crack, ptr, leak)  # A -> line
+    q2 = check_valve_flow(-port_a, c, crack, ptr, leak)  # tank -> A
+    q3 = check_valve_flow(port_b - p_line, c, crack, ptr, leak)  # B -> line
+    q4 = check_valve_flow(-port_b, c, crack, ptr, leak)  # tank -> B
+    q_delivered = q1 + q3
+    loss_cv = q1 * (port_a - p_line) + q2 * (-port_a) + q3 * (port_b - p_line) + q4 * (-port_b)
+    loss_pipe = r_pipe * (qa * qa + qb * qb)
+
+    # --- accumulator ------------------------------------------------------------------------------
+    q_acc = 0.0
+    p_acc = 0.0
+    if int(p[L.ACC_KIND]) != L.ACC_NONE:
+        p_acc, _ = accumulator_state(p, z[L.S_V_ACC])
+        q_acc = p[L.ACC_PORT] * regularised_sqrt(p_line - p_acc, p[L.ACC_PTRANS])
+    dz[L.S_V_ACC] = q_acc
+
+    # --- motor, shaft, generator -----------------------------------------------------------------
+    r_total = p[L.R_INTERNAL] + p[L.R_LOAD]
+    if p[L.INERTIA] > 0.0:
+        omega = z[L.S_OMEGA]
+    else:
+        current_fixed = z[L.S_CURRENT] if p[L.INDUCTANCE] > 0.0 else nan
+        omega = solve_quasistatic_speed(p, p_line, current_fixed)
+    if p[L.INDUCTANCE] > 0.0:
+        current = z[L.S_CURRENT]
+        dz[L.S_CURRENT] = (p[L.K_EMF] * omega - current * r_total) / p[L.INDUCTANCE]
+    else:
+        current = p[L.K_EMF] * omega / r_total
+        dz[L.S_CURRENT] = 0.0
+    q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
+    q_leak = motor_leakage_flow(q_ideal, p_line, p[L.ETA_VOL], p[L.P_LEAK_SCALE])
+    q_motor = q_ideal + q_leak
+    p_eff = p_line - p[L.F_HM] * q_ideal
+    t_ideal = p[L.DISPLACEMENT] * p_eff / (2.0 * math.pi)
+    t_motor = motor_torque(t_ideal, omega, p[L.ETA_MECH])
+    t_fric = friction_torque(omega, p[L.T_FRICTION], p[L.W_FRICTION], p[L.B_VISCOUS])
+    if p[L.INERTIA] > 0.0:
+        dz[L.S_OMEGA] = (t_motor - p[L.K_TORQUE] * current - t_fric) / p[L.INERTIA]
+    else:
+        dz[L.S_OMEGA] = 0.0
+
+    # --- high-pressure line ---------------------------------------------------------------------
+    dz[L.S_P_LINE] = (q_delivered - q_motor - q_acc) * p[L.BULK_LINE] / p[L.V_LINE]
+
+    # --- force and power accounting -------------------------------------------------------------
+    f_seal = p[L.F_SEAL] * math.tanh(v / p[L.V_SEAL])
+    force = pb * a_b - pa * a_a + f_seal
+    y[L.Y_FORCE] = force
+    y[L.Y_P_CAP] = pa
+    y[L.Y_P_ROD] = pb
+    y[L.Y_P_LINE] = p_line
+    y[L.Y_P_ACCUMULATOR] = p_acc
+    y[L.Y_Q_DELIVERED] = q_delivered
+    y[L.Y_Q_MOTOR] = q_motor
+    y[L.Y_Q_ACCUMULATOR] = q_acc
+    y[L.Y_OMEGA] = omega
+    y[L.Y_CURRENT] = current
+    y[L.Y_VOLTAGE_LOAD] = current * p[L.R_LOAD]
+    y[L.Y_MOTOR_TORQUE] = t_motor
+    y[L.Y_P_MIN_ABS] = min(pa, pb) + p[L.P_ATM]
+    if p[L.PIPE_D] > 0.0:
+        y[L.Y_REYNOLDS] = p[L.DENSITY] * 4.0 * max(abs(qa), abs(qb)) / (
+            math.pi * p[L.PIPE_D] * p[L.VISCOSITY])
+    y[L.Y_POWER_IN] = force * v
+    y[L.Y_LOSS_CHECK_VALVES] = loss_cv
+    y[L.Y_LOSS_PIPES] = loss_pipe
+    y[L.Y_LOSS_MOTOR_VOLUMETRIC] = p_line * q_leak
+    y[L.Y_LOSS_MOTOR_HYDRAULIC] = p[L.F_HM] * q_ideal * q_ideal
+    y[L.Y_LOSS_MOTOR_MECHANICAL] = (t_ideal - t_motor) * omega
+    y[L.Y_LOSS_SHAFT_FRICTION] = t_fric * omega
+    y[L.Y_LOSS_SEAL_FRICTION] = f_seal * v
+    y[L.Y_LOSS_ACCUMULATOR_PORT] = (p_line - p_acc) * q_acc
+    y[L.Y_LOSS_GENERATOR_COPPER] = current * current * p[L.R_INTERNAL]
+    y[L.Y_LOSS_GENERATOR_CONVERSION] = (p[L.K_TORQUE] - p[L.K_EMF]) * current * omega
+    y[L.Y_POWER_OUT] = current * current * p[L.R_LOAD]
+
+
+@njit(cache=True)
+def regenerative_stored_energy(p, z, x):
+    """Energy stored in the damper [J]: line/chamber compliance, accumulator, shaft, inductor."""
+    e = 0.5 * p[L.V_LINE] / p[L.BULK_LINE] * z[L.S_P_LINE] ** 2
+    if int(p[L.ACC_KIND]) != L.ACC_NONE:
+        e += accumulator_state(p, z[L.S_V_ACC])[1]
+    if p[L.INERTIA] > 0.0:
+        e += 0.5 * p[L.INERTIA] * z[L.S_OMEGA] ** 2
+    if p[L.INDUCTANCE] > 0.0:
+        e += 0.5 * p[L.INDUCTANCE] * z[L.S_CURRENT] ** 2
+    if p[L.COMPRESSIBLE] > 0.5:
+        v_a, v_b = chamber_volumes(p, x)
+        e += 0.5 * (v_a * z[L.S_P_CAP] ** 2 + v_b * z[L.S_P_ROD] ** 2) / p[L.BULK_MODULUS]
+    return e

@@ -1,0 +1,1 @@
+"""Time integration: compiled implicit integrator (fast path) and scipy reference."""

@@ -1,0 +1,262 @@
+"""Compiled TR-BDF2 integrator for stiff force-element systems, on a fixed output grid.
+
+TR-BDF2 (Bank et al. 1985; Hosea & Shampine, "Analysis and implementation of TR-BDF2",
+Appl. Numer. Math. 20, 1996) is a one-step, L-stable, second-order implicit Runge–Kutta method
+(an ESDIRK with stages at ``t``, ``t + γh``, ``t + h`` and ``γ = 2 − √2``): a trapezoidal stage
+followed by a BDF2 stage, both with the same iteration matrix ``I − d·h·J`` (``d = γ/2``). It is the
+method of MATLAB's ``ode23tb``. It is chosen because the regenerative damper is stiff (generator
+``L/R`` ≈ 1 ms, line compliance, accumulator port, check valves) and its right-hand side is only
+piecewise smooth (valves opening): a one-step L-stable method restarts cleanly after every kink.
+
+Error control uses the embedded third-order solution of Hosea & Shampine (weights
+``b̂ = [(1 − w)/3, (3w + 1)/3, d/3]``, ``w = √2/4``), with the estimate filtered by
+``(I − d·h·J)⁻¹`` as Shampine recommends for stiff problems. Steps land exactly on the output
+grid. A fixed-step mode (``substeps > 0``) serves step-halving convergence studies.
+
+Power channels of the outputs are integrated to energies with the same stage weights as the states,
+so that the energy balance closes to the integration tolerance, not to a post-hoc quadrature error.
+
+The system is a compiled function ``sys_eval(t, z, args, dz, y)`` writing the state derivative
+``dz`` and the output vector ``y``.
+"""
+
+import math
+import warnings
+
+import numpy as np
+from numba import njit
+from numba.core.errors import NumbaPerformanceWarning
+
+# the iteration-matrix inverse is typed as a non-contiguous array by numba's type unification;
+# the products involved are tiny (n <= ~100), so the warning carries no information
+warnings.filterwarnings("ignore", category=NumbaPerformanceWarning, module=__name__)
+
+GAMMA = 2.0 - math.sqrt(2.0)
+D = GAMMA / 2.0
+W = math.sqrt(2.0) / 4.0
+# b - b_hat (second-order solution minus embedded third-order solution)
+E1 = W - (1.0 - W) / 3.0
+E2 = W - (3.0 * W + 1.0) / 3.0
+E3 = D - D / 3.0
+
+STAT_STEPS = 0
+STAT_REJECTED = 1
+STAT_FEVALS = 2
+STAT_JACOBIANS = 3
+STAT_NEWTON_FAILURES = 4
+STAT_FAILED = 5
+N_STATS = 6
+
+
+@njit(cache=True)
+def _wrms(vec, scale):
+    s = 0.0
+    n = vec.shape[0]
+    if n == 0:
+        return 0.0
+    for i in range(n):
+        r = vec[i] / scale[i]
+        s += r * r
+    return math.sqrt(s / n)
+
+
+@njit(cache=True)
+def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
+    n = z.shape[0]
+    zp = z.copy()
+    fp = np.empty(n)
+    for j in range(n):
+        dzj = 1.5e-8 * max(abs(z[j]), atol[j])
+        zp[j] = z[j] + dzj
+        sys_eval(t, zp, args, fp, ytmp)
+        for i in range(n):
+            jac[i, j] = (fp[i] - f0[i]) / dzj
+        zp[j] = z[j]
+    stats[STAT_FEVALS] += n
+    stats[STAT_JACOBIANS] += 1
+
+
+@njit(cache=True)
+def _newton(sys_eval, t, zbase, hd, args, minv, atol, rtol, zguess, fout, yout, stats):
+    """Solve ``z = zbase + hd·f(t, z)`` by simplified Newton; returns (ok, z).
+
+    The initial guess is the previous stage value, not an explicit extrapolation: for the very
+    stiff line/accumulator pair an explicit predictor lands far outside the linear core of the
+    square-root orifice laws, where a simplified Newton converges only linearly.
+    """
+    n = zbase.shape[0]
+    z = zguess.copy()
+    res = np.empty(n)
+    scale = np.empty(n)
+    for i in range(n):
+        scale[i] = atol[i] + rtol * abs(zbase[i])
+    prev = 1e300
+    for it in range(10):
+        sys_eval(t, z, args, fout, yout)
+        stats[STAT_FEVALS] += 1
+        for i in range(n):
+            res[i] = zbase[i] + hd * fout[i] - z[i]
+        delta = np.dot(minv, res)
+        for i in range(n):
+            z[i] += delta[i]
+        nrm = _wrms(delta, scale)
+        if nrm <= 1e-3 or (it > 0 and nrm / prev < 0.5 and nrm <= 1e-2):
+            sys_eval(t, z, args, fout, yout)
+            stats[STAT_FEVALS] += 1
+            return True, z
+        if it > 0 and nrm > 0.9 * prev:
+            return False, z
+        prev = nrm
+    return False, z
+
+
+@njit(cache=True)
+def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol, h_max,
+              substeps, max_steps):
+    """Integrate ``dz/dt = f(t, z)`` and sample states and outputs on ``t_out``.
+
+    Parameters
+    ----------
+    sys_eval : compiled function
+        ``sys_eval(t, z, args, dz, y)``.
+    args : tuple
+        Passed through to ``sys_eval``.
+    z0 : ndarray
+        Initial state at ``t_out[0]``.
+    t_out : ndarray
+        Increasing output times [s].
+    ny : int
+        Length of the output vector ``y``.
+    power_first, power_last : int
+        Inclusive range of ``y`` holding powers [W] to integrate into energies [J].
+    rtol : float
+        Relative tolerance.
+    atol : ndarray
+        Absolute tolerance per state.
+    h_max : float
+        Largest step [s].
+    substeps : int
+        0 for adaptive steps; ``k > 0`` for ``k`` fixed steps per output interval (an interval
+        is subdivided only where Newton fails to converge, counted in the statistics).
+    max_steps : int
+        Budget of attempted steps; when exhausted the run stops and ``stats[5] = 1``.
+
+    Returns
+    -------
+    Z, Y, E, stats : ndarray
+        States ``(n_out, nz)``, outputs ``(n_out, ny)``, energies ``(n_out, n_power)``, counters.
+    """
+    n = z0.shape[0]
+    n_out = t_out.shape[0]
+    npow = power_last - power_first + 1
+    Z = np.zeros((n_out, n))
+    Y = np.zeros((n_out, ny))
+    E = np.zeros((n_out, npow))
+    stats = np.zeros(N_STATS, dtype=np.int64)
+    z = z0.copy()
+    f1 = np.empty(n)
+    y1 = np.empty(ny)
+    sys_eval(t_out[0], z, args, f1, y1)
+    stats[STAT_FEVALS] += 1
+    Z[0] = z
+    Y[0] = y1
+    energy = np.zeros(npow)
+    jac = np.zeros((n, n))
+    eye = np.eye(n)
+    ytmp = np.empty(ny)
+    f2 = np.empty(n)
+    y2 = np.empty(ny)
+    f3 = np.empty(n)
+    y3 = np.empty(ny)
+    t = t_out[0]
+    h = min(h_max, (t_out[1] - t_out[0]) if n_out > 1 else h_max)
+    if substeps == 0:
+        h = min(h, 1e-5)
+    jac_current = False
+    have_jac = False
+    h_factored = -1.0
+    minv = np.eye(n)
+    est = np.empty(n)
+    for k in range(1, n_out):
+        t_target = t_out[k]
+        if substeps > 0:
+            h = (t_target - t_out[k - 1]) / substeps
+        while t < t_target - 1e-12 * max(1.0, abs(t_target)):
+            if stats[STAT_STEPS] + stats[STAT_REJECTED] + stats[STAT_NEWTON_FAILURES] > max_steps:
+                stats[STAT_FAILED] = 1
+                return Z[:k], Y[:k], E[:k], stats
+            if substeps == 0:
+                h = min(h, h_max)
+                if t + h > t_target or t + 1.05 * h > t_target:
+                    h_step = t_target - t
+                else:
+                    h_step = h
+            else:
+                h_step = min(h, t_target - t)
+                if t_target - t - h_step < 1e-9 * h_step:
+                    h_step = t_target - t
+            if n > 0:
+                if not have_jac:
+                    _jacobian(sys_eval, t, z, args, f1, atol, jac, ytmp, stats)
+                    have_jac = True
+                    jac_current = True
+                    h_factored = -1.0
+                if h_step != h_factored:
+                    minv = np.linalg.inv(eye - (D * h_step) * jac)
+                    h_factored = h_step
+            # stage 2 (trapezoid): z2 = z + d h (f1 + f2)
+            zb = z + (D * h_step) * f1
+            ok2, z2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, minv, atol,
+                              rtol, z, f2, y2, stats)
+            ok3 = False
+            z3 = z2
+            if ok2 or substeps > 0:
+                # stage 3 (BDF2 in RK form): z3 = z + h (w f1 + w f2 + d f3)
+                zb3 = z + (W * h_step) * (f1 + f2)
+                ok3, z3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, minv, atol,
+                                  rtol, z2, f3, y3, stats)
+            if not (ok2 and ok3):
+                stats[STAT_NEWTON_FAILURES] += 1
+                if not jac_current:
+                    have_jac = False
+                    continue
+                # Newton failed with a fresh Jacobian: retry with a quarter step (in fixed-step
+                # mode only this output interval is subdivided; counted in stats)
+                h = 0.25 * h_step
+                continue
+            err = 0.0
+            if substeps == 0 and n > 0:
+                for i in range(n):
+                    est[i] = h_step * (E1 * f1[i] + E2 * f2[i] + E3 * f3[i])
+                est_f = np.dot(minv, est)
+                sc = np.empty(n)
+                for i in range(n):
+                    sc[i] = atol[i] + rtol * max(abs(z[i]), abs(z3[i]))
+                err = _wrms(est_f, sc)
+                if err > 1.0:
+                    stats[STAT_REJECTED] += 1
+                    h = h_step * max(0.2, 0.9 * err ** (-1.0 / 3.0))
+                    if not jac_current:
+                        have_jac = False
+                    continue
+                if err > 0.5 and not jac_current:
+                    have_jac = False
+            # accept
+            for j in range(npow):
+                c = power_first + j
+                energy[j] += h_step * (W * y1[c] + W * y2[c] + D * y3[c])
+            t = t + h_step
+            z = z3
+            f1[:] = f3
+            y1[:] = y3
+            stats[STAT_STEPS] += 1
+            jac_current = False
+            if substeps == 0:
+                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
+                h = h_step * fac
+            # simplified Newton: the Jacobian is kept until a Newton iteration fails or a step is
+            # rejected (then it is refreshed at the current state)
+        Z[k] = z
+        Y[k] = y1
+        E[k] = energy
+    return Z, Y, E, stats

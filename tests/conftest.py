@@ -1,0 +1,5 @@
+"""Shared test fixtures: headless plotting."""
+
+import os
+
+os.environ.setdefault("MPLBACKEND", "Agg")

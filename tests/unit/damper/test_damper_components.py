@@ -1,0 +1,107 @@
+"""Component laws of the regenerative damper against closed forms and independent quadrature."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from railregen.damper.conventional import bilinear_force, bilinear_velocity
+from railregen.damper.electrics import motor_torque
+from railregen.damper.hydraulics import (
+    check_valve_flow,
+    check_valve_flow_slope,
+    gas_accumulator_state,
+    laminar_pipe_resistance,
+    regularised_sqrt,
+    spring_accumulator_state,
+)
+
+
+def test_laminar_pipe_is_hagen_poiseuille():
+    # seed 001 §2.1(3): dP = 32 mu L v / D^2 with v the mean velocity
+    mu, length, d, q = 0.04, 0.5, 0.016, 6.3e-4
+    v = q / (math.pi * d * d / 4)
+    assert laminar_pipe_resistance(length, d, mu) * q == pytest.approx(32 * mu * length * v / d**2,
+                                                                       rel=1e-12)
+
+
+def test_regularised_sqrt_limits():
+    a = 1e3
+    assert regularised_sqrt(1e7, a) == pytest.approx(math.sqrt(1e7), rel=1e-7)
+    assert regularised_sqrt(-1e7, a) == pytest.approx(-math.sqrt(1e7), rel=1e-7)
+    assert regularised_sqrt(1e-3, a) == pytest.approx(1e-3 / math.sqrt(a), rel=1e-9)
+
+
+def test_check_valve_turbulent_law_above_cracking():
+    c, crack = 2.533e-6, 1e4
+    dp = 1e5 + crack
+    # Q = C sqrt(dP - P_crack) far above cracking (seed 002 Table 2 D_C law)
+    assert check_valve_flow(dp, c, crack, 1e3, 0.0) == pytest.approx(c * math.sqrt(1e5),
+                                                                       rel=1e-4)
+    # closed valve: only leakage, and reverse flow is leakage only
+    assert check_valve_flow(-5e5, c, crack, 1e3, 1e-13) == pytest.approx(-5e-8, rel=1e-6)
+
+
+def test_check_valve_slope_matches_finite_difference():
+    c, crack, ptr, leak = 2.5e-6, 1e4, 1e3, 1e-13
+    for dp in (-1e4, 9e3, 1e4, 1.2e4, 3e5):
+        h = 1e-3
+        fd = (check_valve_flow(dp + h, c, crack, ptr, leak)
+              - check_valve_flow(dp - h, c, crack, ptr, leak)) / (2 * h)
+        assert check_valve_flow_slope(dp, c, crack, ptr, leak) == pytest.approx(fd, rel=1e-5,
+                                                                                 abs=1e-18)
+
+
+def test_gas_accumulator_matches_seed002_eq4():
+    # seed 002 eq. 4: V = V_ac (1 - (P_pc/P)^(1/k)), absolute pressures
+    cap, pre, k, atm, stop = 5e-4, 2e6, 1.4, 101325.0, 2e6 / (1e-5 * 5e-4)
+    for p_gauge in (2.5e6, 5e6, 1e7):
+        v = cap * (1 - ((pre + atm) / (p_gauge + atm)) ** (1 / k))
+        p, _ = gas_accumulator_state(v, cap, pre, k, atm, stop)
+        assert p == pytest.approx(p_gauge, rel=1e-9)
+
+
+def test_gas_accumulator_energy_is_integral_of_pressure():
+    cap, pre, k, atm, stop = 5e-4, 2e6, 1.4, 101325.0, 2e6 / (1e-5 * 5e-4)
+    e0 = gas_accumulator_state(0.0, cap, pre, k, atm, stop)[1]
+    for v in (-1e-8, 1e-6, 1e-4, 3e-4):
+        # the stop/gas blend is only ~1e-8 m³ wide: split the quadrature there
+        knots = [0.0, *[b for b in (1e-7, 1e-6) if b < v], v] if v > 0 else [0.0, v]
+        pieces = zip(knots[:-1], knots[1:], strict=True)
+        ref = sum(quad(lambda u: gas_accumulator_state(u, cap, pre, k, atm, stop)[0], a, b,
+                       limit=200, epsrel=1e-12)[0] for a, b in pieces)
+        e = gas_accumulator_state(v, cap, pre, k, atm, stop)[1] - e0
+        assert e == pytest.approx(ref, rel=1e-6)
+
+
+def test_spring_accumulator_linear_law_and_energy():
+    cap, pre, comp = 5e-4, 1e5, 2.964e-11
+    stop = pre / (1e-5 * cap)
+    v = 1e-4
+    p, e = spring_accumulator_state(v, cap, pre, comp, stop)
+    assert p == pytest.approx(pre + v / comp, rel=1e-9)
+    assert e == pytest.approx(pre * v + 0.5 * v * v / comp, rel=1e-9)
+
+
+def test_accumulator_pressure_increases_with_volume():
+    cap, pre, k, atm = 5e-4, 2e6, 1.4, 101325.0
+    stop = pre / (1e-5 * cap)
+    vols = np.linspace(-5e-8, 5e-8, 2001)
+    p = np.array([gas_accumulator_state(v, cap, pre, k, atm, stop)[0] for v in vols])
+    assert np.all(np.diff(p) > 0)
+
+
+def test_bilinear_damper_characteristic_and_inverse():
+    # reference.md §7a: 19.6 kN s/m to 0.1 m/s, then 14.7 kN s/m
+    assert bilinear_force(0.05, 19.6e3, 14.7e3, 0.1) == pytest.approx(980.0)
+    assert bilinear_force(-0.3, 19.6e3, 14.7e3, 0.1) == pytest.approx(-(1960.0 + 0.2 * 14.7e3))
+    for v in (-0.4, -0.05, 0.0, 0.08, 0.3):
+        f = bilinear_force(v, 19.6e3, 14.7e3, 0.1)
+        assert bilinear_velocity(f, 19.6e3, 14.7e3, 0.1) == pytest.approx(v, abs=1e-12)
+
+
+def test_motor_torque_never_creates_power():
+    for t_i, w in ((2.0, 10.0), (-2.0, 10.0), (2.0, -10.0), (-2.0, -10.0)):
+        t_m = motor_torque(t_i, w, 0.95)
+        assert (t_i - t_m) * w >= 0.0
