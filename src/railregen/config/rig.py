@@ -51,7 +51,7 @@ Excitation = Annotated[SineExcitation | MultisineExcitation | FileExcitation,
 class SolverOptions(_Model):
     method: Literal["fast", "reference"] = "fast"
     rtol: Annotated[float, _q("1", gt=1e-10, le=1e-3)] = 1e-4
-    max_step: Annotated[float, _q("s", gt=1e-7, le=1.0)] = 2e-3
+    max_step: Annotated[float, _q("s", gt=1e-7, le=1.0)] = 4e-3
     substeps: Annotated[int, _q("1", ge=0, le=100000)] = 0
     sample_rate: Annotated[float, _q("Hz", gt=10, le=1e6)] | None = None
 

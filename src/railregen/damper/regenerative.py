@@ -61,36 +61,38 @@ def solve_port_pressure(q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
 
     Solves ``q_pipe + Q_cv(0 − p) − Q_cv(p − p_line) = 0`` for ``p`` where ``q_pipe`` is the
     chamber outflow (incompressible: ``q_fixed``; compressible: pass ``q_fixed = NaN`` and the pipe
-    flow is ``(p_chamber − p)/r_pipe``). The residual is strictly decreasing, so the root is unique;
-    Newton steps are kept inside a bracket and replaced by bisection when they leave it.
+    flow is ``(p_chamber − p)/r_pipe``). The residual is strictly decreasing, so the root is unique.
+    Newton starts from the inverted law of the conducting valve; steps that leave the bracket of
+    known residual signs are replaced by bisection (or by outward steps before a bracket exists).
     """
-    lo = min(0.0, p_line)
-    hi = max(0.0, p_line)
-    qmag = abs(q_fixed) if q_fixed == q_fixed else abs(p_chamber - p_line) / r_pipe + abs(
-        p_chamber) / r_pipe
-    step = crack + (qmag / c) ** 2 + ptr + 1.0
-    g_lo, _ = _port_residual(lo, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
-    while g_lo <= 0.0:
-        lo -= step
-        step *= 4.0
-        g_lo, _ = _port_residual(lo, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
-    step = crack + (qmag / c) ** 2 + ptr + 1.0
-    g_hi, _ = _port_residual(hi, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
-    while g_hi >= 0.0:
-        hi += step
-        step *= 4.0
-        g_hi, _ = _port_residual(hi, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
-    p = 0.5 * (lo + hi)
+    # initial guess: the valve that carries the flow, inverted (exact far above cracking)
+    if q_fixed == q_fixed:
+        if q_fixed > 0.0:
+            p = p_line + crack + (q_fixed / c) ** 2
+        elif q_fixed < 0.0:
+            p = -(crack + (q_fixed / c) ** 2)
+        else:
+            p = 0.5 * p_line
+    else:
+        p = p_chamber
+    lo = -math.inf
+    hi = math.inf
     for _ in range(200):
-        g, s = _port_residual(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
+        g, slope = _port_residual(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
         if g > 0.0:
             lo = p
-        else:
+        elif g < 0.0:
             hi = p
-        p_new = p - g / s
+        else:
+            return p
+        p_new = p - g / slope
         if not (lo < p_new < hi):
-            p_new = 0.5 * (lo + hi)
-        if abs(p_new - p) <= 1e-10 * (1.0 + abs(p)) or hi - lo <= 1e-10 * (1.0 + abs(p)):
+            if lo > -math.inf and hi < math.inf:
+                p_new = 0.5 * (lo + hi)
+            else:  # no bracket yet: step out geometrically on the side the sign points to
+                span = crack + ptr + abs(p_line) + 1.0
+                p_new = p + span if g > 0.0 else p - span
+        if abs(p_new - p) <= 1e-10 * (1.0 + abs(p)):
             return p_new
         p = p_new
     return p

@@ -10,8 +10,11 @@ piecewise smooth (valves opening): a one-step L-stable method restarts cleanly a
 
 Error control uses the embedded third-order solution of Hosea & Shampine (weights
 ``b̂ = [(1 − w)/3, (3w + 1)/3, d/3]``, ``w = √2/4``), with the estimate filtered by
-``(I − d·h·J)⁻¹`` as Shampine recommends for stiff problems. Steps land exactly on the output
-grid. A fixed-step mode (``substeps > 0``) serves step-halving convergence studies.
+``(I − d·h·J)⁻¹`` as Shampine recommends for stiff problems. Adaptive steps are free of the output
+grid: states at output times come from the quadratic through the step's three stage values
+(no derivatives, hence robust for stiff states), and the outputs are evaluated at the
+interpolated state. A fixed-step mode
+(``substeps > 0``) lands on every output time and serves step-halving convergence studies.
 
 Power channels of the outputs are integrated to energies with the same stage weights as the states,
 so that the energy balance closes to the integration tolerance, not to a post-hoc quadrature error.
@@ -164,99 +167,129 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
     jac = np.zeros((n, n))
     eye = np.eye(n)
     ytmp = np.empty(ny)
+    ftmp = np.empty(n)
     f2 = np.empty(n)
     y2 = np.empty(ny)
     f3 = np.empty(n)
     y3 = np.empty(ny)
     t = t_out[0]
-    h = min(h_max, (t_out[1] - t_out[0]) if n_out > 1 else h_max)
-    if substeps == 0:
-        h = min(h, 1e-5)
+    t_end = t_out[n_out - 1]
+    h = min(h_max, 1e-5) if substeps == 0 else (t_out[1] - t_out[0]) / substeps
     jac_current = False
     have_jac = False
     h_factored = -1.0
     minv = np.eye(n)
     est = np.empty(n)
-    for k in range(1, n_out):
-        t_target = t_out[k]
-        if substeps > 0:
-            h = (t_target - t_out[k - 1]) / substeps
-        while t < t_target - 1e-12 * max(1.0, abs(t_target)):
-            if stats[STAT_STEPS] + stats[STAT_REJECTED] + stats[STAT_NEWTON_FAILURES] > max_steps:
-                stats[STAT_FAILED] = 1
-                return Z[:k], Y[:k], E[:k], stats
-            if substeps == 0:
-                h = min(h, h_max)
-                if t + h > t_target or t + 1.05 * h > t_target:
-                    h_step = t_target - t
-                else:
-                    h_step = h
-            else:
-                h_step = min(h, t_target - t)
-                if t_target - t - h_step < 1e-9 * h_step:
-                    h_step = t_target - t
-            if n > 0:
-                if not have_jac:
-                    _jacobian(sys_eval, t, z, args, f1, atol, jac, ytmp, stats)
-                    have_jac = True
-                    jac_current = True
-                    h_factored = -1.0
-                if h_step != h_factored:
-                    minv = np.linalg.inv(eye - (D * h_step) * jac)
-                    h_factored = h_step
-            # stage 2 (trapezoid): z2 = z + d h (f1 + f2)
-            zb = z + (D * h_step) * f1
-            ok2, z2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, minv, atol,
-                              rtol, z, f2, y2, stats)
-            ok3 = False
-            z3 = z2
-            if ok2 or substeps > 0:
-                # stage 3 (BDF2 in RK form): z3 = z + h (w f1 + w f2 + d f3)
-                zb3 = z + (W * h_step) * (f1 + f2)
-                ok3, z3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, minv, atol,
-                                  rtol, z2, f3, y3, stats)
-            if not (ok2 and ok3):
-                stats[STAT_NEWTON_FAILURES] += 1
+    sc = np.empty(n)
+    k_next = 1  # next output index to fill
+    while k_next < n_out:
+        if stats[STAT_STEPS] + stats[STAT_REJECTED] + stats[STAT_NEWTON_FAILURES] > max_steps:
+            stats[STAT_FAILED] = 1
+            return Z[:k_next], Y[:k_next], E[:k_next], stats
+        if substeps == 0:
+            # adaptive: steps are free of the output grid (dense output below)
+            h = min(h, h_max)
+            h_step = t_end - t if t + 1.05 * h >= t_end else h
+        else:
+            # fixed: ``substeps`` steps per output interval, landing on each output time
+            t_target = t_out[k_next]
+            h_step = min(h, t_target - t)
+            if t_target - t - h_step < 1e-9 * h_step:
+                h_step = t_target - t
+        if n > 0:
+            if not have_jac:
+                _jacobian(sys_eval, t, z, args, f1, atol, jac, ytmp, stats)
+                have_jac = True
+                jac_current = True
+                h_factored = -1.0
+            if h_step != h_factored:
+                minv = np.linalg.inv(eye - (D * h_step) * jac)
+                h_factored = h_step
+        # stage 2 (trapezoid): z2 = z + d h (f1 + f2)
+        zb = z + (D * h_step) * f1
+        ok2, z2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, minv, atol,
+                          rtol, z, f2, y2, stats)
+        ok3 = False
+        z3 = z2
+        if ok2:
+            # stage 3 (BDF2 in RK form): z3 = z + h (w f1 + w f2 + d f3)
+            zb3 = z + (W * h_step) * (f1 + f2)
+            ok3, z3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, minv, atol,
+                              rtol, z2, f3, y3, stats)
+        if not (ok2 and ok3):
+            stats[STAT_NEWTON_FAILURES] += 1
+            if not jac_current:
+                have_jac = False
+                continue
+            # Newton failed with a fresh Jacobian: retry with a quarter step (in fixed-step
+            # mode only this output interval is subdivided; counted in stats)
+            h = 0.25 * h_step
+            continue
+        err = 0.0
+        if substeps == 0 and n > 0:
+            for i in range(n):
+                est[i] = h_step * (E1 * f1[i] + E2 * f2[i] + E3 * f3[i])
+            est_f = np.dot(minv, est)
+            for i in range(n):
+                sc[i] = atol[i] + rtol * max(abs(z[i]), abs(z3[i]))
+            err = _wrms(est_f, sc)
+            if err > 1.0:
+                stats[STAT_REJECTED] += 1
+                h = h_step * max(0.2, 0.9 * err ** (-1.0 / 3.0))
                 if not jac_current:
                     have_jac = False
-                    continue
-                # Newton failed with a fresh Jacobian: retry with a quarter step (in fixed-step
-                # mode only this output interval is subdivided; counted in stats)
-                h = 0.25 * h_step
                 continue
-            err = 0.0
-            if substeps == 0 and n > 0:
-                for i in range(n):
-                    est[i] = h_step * (E1 * f1[i] + E2 * f2[i] + E3 * f3[i])
-                est_f = np.dot(minv, est)
-                sc = np.empty(n)
-                for i in range(n):
-                    sc[i] = atol[i] + rtol * max(abs(z[i]), abs(z3[i]))
-                err = _wrms(est_f, sc)
-                if err > 1.0:
-                    stats[STAT_REJECTED] += 1
-                    h = h_step * max(0.2, 0.9 * err ** (-1.0 / 3.0))
-                    if not jac_current:
-                        have_jac = False
-                    continue
-                if err > 0.5 and not jac_current:
-                    have_jac = False
-            # accept
+            if err > 0.5 and not jac_current:
+                have_jac = False
+        # accept: energies with the stage weights of the method
+        e_old = energy.copy()
+        for j in range(npow):
+            c = power_first + j
+            energy[j] += h_step * (W * y1[c] + W * y2[c] + D * y3[c])
+        t_new = t + h_step
+        if substeps == 0:
+            # dense output: quadratic through the three stage values (t, t + γh, t + h) of the
+            # step, for states and energies alike. It uses no derivatives, so a stiff state that
+            # sits a hair off its slow manifold (large f) does not make the interpolant
+            # overshoot; its order matches the method's. Outputs are evaluated at the state.
+            e_mid = e_old.copy()
             for j in range(npow):
                 c = power_first + j
-                energy[j] += h_step * (W * y1[c] + W * y2[c] + D * y3[c])
-            t = t + h_step
-            z = z3
-            f1[:] = f3
-            y1[:] = y3
-            stats[STAT_STEPS] += 1
-            jac_current = False
-            if substeps == 0:
-                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
-                h = h_step * fac
-            # simplified Newton: the Jacobian is kept until a Newton iteration fails or a step is
-            # rejected (then it is refreshed at the current state)
-        Z[k] = z
-        Y[k] = y1
-        E[k] = energy
+                e_mid[j] += D * h_step * (y1[c] + y2[c])
+            while k_next < n_out and t_out[k_next] <= t_new * (1.0 + 1e-14):
+                th = (t_out[k_next] - t) / h_step
+                l0 = (th - GAMMA) * (th - 1.0) / GAMMA
+                lg = th * (th - 1.0) / (GAMMA * (GAMMA - 1.0))
+                l1 = th * (th - GAMMA) / (1.0 - GAMMA)
+                zk = l0 * z + lg * z2 + l1 * z3
+                for j in range(npow):
+                    E[k_next, j] = l0 * e_old[j] + lg * e_mid[j] + l1 * energy[j]
+                if th >= 1.0 - 1e-12:
+                    zk = z3.copy()
+                    Y[k_next] = y3
+                    E[k_next] = energy
+                else:
+                    sys_eval(t_out[k_next], zk, args, ftmp, ytmp)
+                    stats[STAT_FEVALS] += 1
+                    Y[k_next] = ytmp
+                Z[k_next] = zk
+                k_next += 1
+        t = t_new
+        z = z3
+        f1[:] = f3
+        y1[:] = y3
+        stats[STAT_STEPS] += 1
+        jac_current = False
+        if substeps == 0:
+            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
+            h = h_step * fac
+        elif t >= t_out[k_next] - 1e-12 * max(1.0, abs(t_out[k_next])):
+            Z[k_next] = z
+            Y[k_next] = y1
+            E[k_next] = energy
+            k_next += 1
+            if k_next < n_out:
+                h = (t_out[k_next] - t_out[k_next - 1]) / substeps
+        # simplified Newton: the Jacobian is kept until a Newton iteration fails or a step is
+        # rejected (then it is refreshed at the current state)
     return Z, Y, E, stats
