@@ -157,7 +157,7 @@ class _DamperHolder(_Model):
     damper: DamperConfig
 
 
-PRESETS = ("linear", "bilinear", "psrd", "herd", "herd-secondary")
+PRESETS = ("linear", "linear-secondary", "bilinear", "psrd", "herd", "herd-secondary")
 
 
 def _preset_dir():

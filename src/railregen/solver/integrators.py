@@ -20,7 +20,9 @@ Power channels of the outputs are integrated to energies with the same stage wei
 so that the energy balance closes to the integration tolerance, not to a post-hoc quadrature error.
 
 The system is a compiled function ``sys_eval(t, z, args, dz, y)`` writing the state derivative
-``dz`` and the output vector ``y``.
+``dz`` and the output vector ``y``. Functions that take ``sys_eval`` as an argument are not
+cached on disk: numba cannot reliably pickle first-class function types, so they compile once
+per process (a few seconds).
 """
 
 import math
@@ -63,7 +65,7 @@ def _wrms(vec, scale):
     return math.sqrt(s / n)
 
 
-@njit(cache=True)
+@njit
 def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     n = z.shape[0]
     zp = z.copy()
@@ -79,9 +81,9 @@ def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     stats[STAT_JACOBIANS] += 1
 
 
-@njit(cache=True)
+@njit
 def _newton(sys_eval, t, zbase, hd, args, minv, atol, rtol, zguess, fout, yout, stats):
-    """Solve ``z = zbase + hd·f(t, z)`` by simplified Newton; returns (ok, z).
+    """Solve ``z = zbase + hd·f(t, z)`` by simplified Newton; returns (ok, z, iterations).
 
     The initial guess is the previous stage value, not an explicit extrapolation: for the very
     stiff line/accumulator pair an explicit predictor lands far outside the linear core of the
@@ -106,14 +108,14 @@ def _newton(sys_eval, t, zbase, hd, args, minv, atol, rtol, zguess, fout, yout, 
         if nrm <= 1e-3 or (it > 0 and nrm / prev < 0.5 and nrm <= 1e-2):
             sys_eval(t, z, args, fout, yout)
             stats[STAT_FEVALS] += 1
-            return True, z
+            return True, z, it + 1
         if it > 0 and nrm > 0.9 * prev:
-            return False, z
+            return False, z, it + 1
         prev = nrm
-    return False, z
+    return False, z, 10
 
 
-@njit(cache=True)
+@njit
 def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol, h_max,
               substeps, max_steps):
     """Integrate ``dz/dt = f(t, z)`` and sample states and outputs on ``t_out``.
@@ -207,15 +209,16 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
                 h_factored = h_step
         # stage 2 (trapezoid): z2 = z + d h (f1 + f2)
         zb = z + (D * h_step) * f1
-        ok2, z2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, minv, atol,
-                          rtol, z, f2, y2, stats)
+        ok2, z2, it2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, minv, atol,
+                               rtol, z, f2, y2, stats)
         ok3 = False
         z3 = z2
+        it3 = 0
         if ok2:
             # stage 3 (BDF2 in RK form): z3 = z + h (w f1 + w f2 + d f3)
             zb3 = z + (W * h_step) * (f1 + f2)
-            ok3, z3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, minv, atol,
-                              rtol, z2, f3, y3, stats)
+            ok3, z3, it3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, minv, atol,
+                                   rtol, z2, f3, y3, stats)
         if not (ok2 and ok3):
             stats[STAT_NEWTON_FAILURES] += 1
             if not jac_current:
@@ -239,8 +242,9 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
                 if not jac_current:
                     have_jac = False
                 continue
-            if err > 0.5 and not jac_current:
-                have_jac = False
+        if it2 + it3 > 6 and not jac_current:
+            # slow simplified-Newton convergence: refresh the Jacobian for the next step
+            have_jac = False
         # accept: energies with the stage weights of the method
         e_old = energy.copy()
         for j in range(npow):
@@ -290,6 +294,6 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
             k_next += 1
             if k_next < n_out:
                 h = (t_out[k_next] - t_out[k_next - 1]) / substeps
-        # simplified Newton: the Jacobian is kept until a Newton iteration fails or a step is
-        # rejected (then it is refreshed at the current state)
+        # simplified Newton: the Jacobian is kept until Newton converges slowly or fails, or a
+        # step is rejected (then it is refreshed at the current state)
     return Z, Y, E, stats

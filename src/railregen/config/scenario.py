@@ -1,0 +1,70 @@
+"""Scenario configuration: vehicle, dampers, track and speed of one vehicle run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+import yaml
+from pydantic import ValidationError
+
+from railregen.config.damper import DamperConfig, _Model, _q, load_damper
+from railregen.config.errors import raise_input_error
+from railregen.config.vehicle import VehicleConfig, load_vehicle
+from railregen.errors import RailregenInputError
+
+
+class RunSolver(_Model):
+    rtol: Annotated[float, _q("1", gt=1e-10, le=1e-2)] = 1e-4
+    max_step: Annotated[float, _q("s", gt=1e-6, le=0.1)] = 2e-3
+    sample_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 500.0
+    excitation_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 2000.0
+
+
+class Scenario(_Model):
+    """One run of the vertical vehicle on a straight track at constant speed."""
+
+    vehicle: str | VehicleConfig = "crh380a"
+    load: Literal["tare", "seated", "laden", "crush"] | None = None
+    primary_damper: str | DamperConfig = "linear"
+    secondary_damper: str | DamperConfig = "linear-secondary"
+    speed_kmh: Annotated[float, _q("km/h", gt=0, le=500)] = 350.0
+    track: str = "china-hsr"
+    length: Annotated[float, _q("m", gt=0, le=2e5)] = 2000.0
+    run_in: Annotated[float, _q("m", ge=0, le=1e4)] = 200.0
+    seed: Annotated[int, _q("1", ge=0, le=2**31)] = 1
+    model: Literal["vertical"] = "vertical"
+    solver: RunSolver = RunSolver()
+
+    def resolved_vehicle(self) -> VehicleConfig:
+        v = self.vehicle if isinstance(self.vehicle, VehicleConfig) else load_vehicle(self.vehicle)
+        return v.with_load(self.load)
+
+    def resolved_dampers(self):
+        p = (self.primary_damper if not isinstance(self.primary_damper, str)
+             else load_damper(self.primary_damper))
+        s = (self.secondary_damper if not isinstance(self.secondary_damper, str)
+             else load_damper(self.secondary_damper))
+        return p, s
+
+
+def scenario_from_dict(data: dict) -> Scenario:
+    """Validate a scenario mapping (one-line error naming the field on bad input)."""
+    try:
+        sc = Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise_input_error(exc, Scenario, "")
+        raise  # pragma: no cover
+    sc.resolved_vehicle()
+    sc.resolved_dampers()
+    return sc
+
+
+def load_scenario(path: Path) -> Scenario:
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise RailregenInputError(f"scenario file {path}: cannot read ({exc})") from None
+    return scenario_from_dict(data or {})
+
+

@@ -1,0 +1,139 @@
+"""Run a vehicle scenario: excitation → compiled solve → xarray Dataset with every channel."""
+
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+import xarray as xr
+
+from railregen import __version__
+from railregen.config.damper import to_params
+from railregen.config.scenario import Scenario
+from railregen.damper import layout as L
+from railregen.damper.kernel import initial_state, n_states, state_scales
+from railregen.errors import RailregenInputError
+from railregen.solver.integrators import integrate
+from railregen.track.excitation import wheel_excitation
+from railregen.track.irregularity import synthesise_irregularity
+from railregen.track.speed import SpeedProfile
+from railregen.vehicle.vertical import (
+    DOF_NAMES,
+    N_POW,
+    NDOF,
+    build_geometry,
+    output_layout,
+    stored_energy_series,
+    vertical_eval,
+)
+
+
+def _excitation(sc: Scenario, geom, rate: float):
+    """Rail vertical irregularity under each of the 8 contacts on a uniform time grid."""
+    speed = sc.speed_kmh / 3.6
+    span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
+    total = sc.run_in + sc.length
+    if total <= span:
+        raise RailregenInputError(
+            f"length = {sc.length:g} m: the track must be longer than the vehicle's wheel span "
+            f"({span:g} m) plus run-in")
+    irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
+    duration = total / speed
+    exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
+                           duration=duration)
+    r = np.empty((8, exc.time.size))
+    rd = np.empty_like(r)
+    for j in range(4):
+        r[2 * j] = exc.displacement["left_vertical"][j]
+        r[2 * j + 1] = exc.displacement["right_vertical"][j]
+        rd[2 * j] = exc.velocity["left_vertical"][j]
+        rd[2 * j + 1] = exc.velocity["right_vertical"][j]
+    return r, rd, 1.0 / rate, duration, speed
+
+
+def build_system(sc: Scenario):
+    """Everything the compiled right-hand side needs, plus bookkeeping for the results."""
+    v = sc.resolved_vehicle()
+    primary, secondary = sc.resolved_dampers()
+    geom = build_geometry(v)
+    configs = [primary] * 8 + [secondary] * 4
+    dP = np.array([to_params(c) for c in configs])
+    nz = np.array([n_states(p) for p in dP], dtype=np.int64)
+    off = (2 * NDOF + np.concatenate([[0], np.cumsum(nz)[:-1]])).astype(np.int64)
+    z0 = np.zeros(2 * NDOF + int(nz.sum()))
+    scales = [np.full(NDOF, 1e-3), np.full(NDOF, 1e-2)]
+    for d, p in enumerate(dP):
+        z0[off[d]:off[d] + nz[d]] = initial_state(p, 0.0)
+        scales.append(state_scales(p))
+    r, rd, dt, duration, speed = _excitation(sc, geom, sc.solver.excitation_rate)
+    ramp = sc.run_in / speed
+    args = (geom.mass, geom.gravity_force, geom.spring_G, geom.spring_k, geom.spring_static,
+            geom.damper_G, geom.contact_G, geom.contact_static, float(v.contact_constant), dP,
+            off, nz, r, rd, dt, ramp)
+    return {"vehicle": v, "geometry": geom, "configs": configs, "args": args, "z0": z0,
+            "atol_scale": np.concatenate(scales), "duration": duration, "speed": speed,
+            "run_in_time": ramp, "damper_params": dP}
+
+
+def simulate(sc: Scenario) -> xr.Dataset:
+    """Simulate a scenario; return all channels on the output grid (design.md §5)."""
+    sysd = build_system(sc)
+    geom = sysd["geometry"]
+    nd = len(sysd["configs"])
+    lay = output_layout(nd)
+    ny = lay["_total"][1]
+    fs = sc.solver.sample_rate
+    t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
+    start = _time.perf_counter()
+    Z, Y, E, stats = integrate(vertical_eval, sysd["args"], sysd["z0"], t_out, ny, 0,
+                               nd * N_POW, sc.solver.rtol, sysd["atol_scale"] * sc.solver.rtol,
+                               sc.solver.max_step, 0, 50_000_000)
+    wall = _time.perf_counter() - start
+    if stats[5]:
+        raise RuntimeError(f"vehicle integration gave up after {stats[0]} steps")
+    stored = stored_energy_series(np.ascontiguousarray(Z), sysd["args"], t_out)
+    names = geom.damper_names
+    ds = xr.Dataset(coords={"time": ("time", t_out, {"units": "s"}),
+                            "distance": ("time", t_out * sysd["speed"], {"units": "m"}),
+                            "dof": ("dof", list(DOF_NAMES)),
+                            "damper": ("damper", list(names)),
+                            "contact": ("contact", list(geom.contact_names))})
+    ds["q"] = (("time", "dof"), Z[:, :NDOF], {"long_name": "displacement (m or rad)"})
+    ds["qdot"] = (("time", "dof"), Z[:, NDOF:2 * NDOF], {"long_name": "velocity"})
+    a0, na = lay["acceleration"]
+    ds["qddot"] = (("time", "dof"), Y[:, a0:a0 + na], {"long_name": "acceleration"})
+    lc = geom.bogie_offsets[0]
+    acc = Y[:, a0:a0 + na]
+    for label, x in (("centre", 0.0), ("pivot1", lc), ("pivot2", -lc)):
+        ds[f"carbody_acceleration_{label}"] = ("time", acc[:, 0] + x * acc[:, 2],
+                                               {"units": "m/s2"})
+    c0, nc = lay["contact_force"]
+    ds["wheel_load"] = (("time", "contact"), Y[:, c0:c0 + nc], {"units": "N"})
+    ds["wheel_load_static"] = ("contact", geom.contact_static, {"units": "N"})
+    x0, _ = lay["damper_x"]
+    v0, _ = lay["damper_v"]
+    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd], {"units": "m"})
+    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd], {"units": "m/s"})
+    o0, _ = lay["damper_outputs"]
+    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
+    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
+        ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i], {"units": unit,
+                                                                   "long_name": desc})
+    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
+    for j in range(N_POW):
+        name = L.OUTPUTS[L.POWER_FIRST + j][0]
+        ds[f"damper_energy_{name}"] = (("time", "damper"), epow[:, :, j], {"units": "J"})
+    ds["rail_work"] = ("time", E[:, nd * N_POW], {"units": "J"})
+    ds["stored_energy"] = ("time", stored, {"units": "J"})
+    ds.attrs.update({
+        "railregen_version": __version__,
+        "config": sc.model_dump_json(),
+        "evaluation_start_s": float(sysd["run_in_time"]),
+        "speed_m_s": sysd["speed"],
+        "damper_types": [c.name for c in sysd["configs"]],
+        "solver_steps": int(stats[0]), "solver_rejected_steps": int(stats[1]),
+        "solver_rhs_evaluations": int(stats[2]), "solver_jacobians": int(stats[3]),
+        "solver_newton_failures": int(stats[4]), "wall_time_s": wall,
+        "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
+    })
+    return ds

@@ -1,0 +1,302 @@
+"""17-DoF vertical vehicle model of a bogie car with any damper in any position.
+
+Degrees of freedom (``DOF_NAMES``), all measured from static equilibrium, z up, roll φ positive
+left side up, pitch β positive nose up (front end up):
+
+* carbody: bounce z_c, roll φ_c, pitch β_c;
+* bogie i = 1 (leading), 2: bounce, roll, pitch;
+* wheelset j = 1..4 (1 leading): bounce, roll.
+
+A point at longitudinal position x (forward) and lateral position y (left) of a body moves
+``z + y·φ + x·β`` (small angles). Suspension kinematics as seed 002 eqs 1–2 and seed 001 §2.2
+(F_zk/F_zc): the primary element at wheelset j, side s extends by
+``Δ = z_b + (x_j − x_b)·β_b + s·d·φ_b − (z_w + s·d·φ_w)``; the secondary element at bogie i,
+side s by ``Δ = z_c + x_b·β_c + s·d·φ_c − (z_b + s·d·φ_b)``. Springs carry their static load
+plus ``k·Δ``; each damper is one force element of :mod:`railregen.damper.kernel` with its own
+states. Wheel–rail contact is non-linear Hertz, ``δ = G·N^{2/3}`` (reference.md §3b), no tension
+(loss of contact allowed), driven by the vertical rail irregularity under each wheel.
+
+All elements are rows of kinematic matrices ``G`` (element deflection = G·q), so that the
+generalised forces are ``−Gᵀ·F`` (springs, dampers) and ``+Gᵀ·N`` (contacts); the same matrices
+give the linearised model for modal and frequency-domain analysis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from railregen.config.vehicle import VehicleConfig
+from railregen.damper import layout as L
+from railregen.damper.kernel import damper_eval, damper_stored_energy
+
+GRAVITY = 9.81
+DOF_NAMES = (
+    "carbody_bounce", "carbody_roll", "carbody_pitch",
+    "bogie1_bounce", "bogie1_roll", "bogie1_pitch",
+    "bogie2_bounce", "bogie2_roll", "bogie2_pitch",
+    "wheelset1_bounce", "wheelset1_roll", "wheelset2_bounce", "wheelset2_roll",
+    "wheelset3_bounce", "wheelset3_roll", "wheelset4_bounce", "wheelset4_roll",
+)
+NDOF = len(DOF_NAMES)
+SIDES = ((1.0, "left"), (-1.0, "right"))
+N_POW = L.POWER_LAST - L.POWER_FIRST + 1
+
+
+def _carbody(i):
+    return 0 if i is None else 3 + 3 * i
+
+
+@dataclass(frozen=True)
+class VerticalGeometry:
+    """Kinematic matrices, masses and static loads of the 17-DoF model (pure data)."""
+
+    mass: np.ndarray              # (17,) diagonal mass/inertia
+    gravity_force: np.ndarray     # (17,) generalised gravity force
+    spring_G: np.ndarray          # (12, 17): 8 primary then 4 secondary springs
+    spring_k: np.ndarray          # (12,)
+    spring_static: np.ndarray     # (12,) static tension force (negative: compression)
+    damper_G: np.ndarray          # (12, 17): 8 primary then 4 secondary dampers
+    damper_names: tuple[str, ...]
+    contact_G: np.ndarray         # (8, 17): wheel points, (wheelset j, left/right)
+    contact_static: np.ndarray    # (8,) static wheel load [N]
+    contact_names: tuple[str, ...]
+    contact_offsets: np.ndarray   # (8,) longitudinal position of each contact [m]
+    contact_sides: np.ndarray     # (8,) +1 left, -1 right
+    wheelset_offsets: np.ndarray  # (4,)
+    bogie_offsets: np.ndarray     # (2,)
+
+
+def build_geometry(v: VehicleConfig) -> VerticalGeometry:
+    """Assemble the kinematic matrices from a vehicle configuration."""
+    lc, lt = v.half_bogie_distance, v.half_wheelbase
+    xb = np.array([lc, -lc])
+    xw = np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+    mass = np.zeros(NDOF)
+    mass[0:3] = (v.carbody_mass, v.carbody_roll_inertia, v.carbody_pitch_inertia)
+    for i in range(2):
+        mass[3 + 3 * i:6 + 3 * i] = (v.bogie_mass, v.bogie_roll_inertia, v.bogie_pitch_inertia)
+    for j in range(4):
+        mass[9 + 2 * j:11 + 2 * j] = (v.wheelset_mass, v.wheelset_roll_inertia)
+    grav = np.zeros(NDOF)
+    grav[0] = -v.carbody_mass * GRAVITY
+    grav[3] = grav[6] = -v.bogie_mass * GRAVITY
+    for j in range(4):
+        grav[9 + 2 * j] = -v.wheelset_mass * GRAVITY
+
+    def primary_row(j, s, d):
+        g = np.zeros(NDOF)
+        b = _carbody(j // 2)
+        g[b] += 1.0
+        g[b + 1] += s * d
+        g[b + 2] += xw[j] - xb[j // 2]
+        w = 9 + 2 * j
+        g[w] -= 1.0
+        g[w + 1] -= s * d
+        return g
+
+    def secondary_row(i, s, d):
+        g = np.zeros(NDOF)
+        g[0] += 1.0
+        g[1] += s * d
+        g[2] += xb[i]
+        b = _carbody(i)
+        g[b] -= 1.0
+        g[b + 1] -= s * d
+        return g
+
+    springs, dampers, names = [], [], []
+    for j in range(4):
+        for s, side in SIDES:
+            springs.append(primary_row(j, s, v.primary_spring_half_span))
+            dampers.append(primary_row(j, s, v.primary_damper_half_span))
+            names.append(f"primary.bogie{j // 2 + 1}.axle{j + 1}.{side}")
+    for i in range(2):
+        for s, side in SIDES:
+            springs.append(secondary_row(i, s, v.secondary_spring_half_span))
+            dampers.append(secondary_row(i, s, v.secondary_damper_half_span))
+            names.append(f"secondary.bogie{i + 1}.{side}")
+    contacts, cnames, coff, csides = [], [], [], []
+    for j in range(4):
+        for s, side in SIDES:
+            g = np.zeros(NDOF)
+            g[9 + 2 * j] = 1.0
+            g[10 + 2 * j] = s * v.contact_half_span
+            contacts.append(g)
+            cnames.append(f"wheelset{j + 1}.{side}")
+            coff.append(xw[j])
+            csides.append(s)
+    w_c = v.carbody_mass * GRAVITY
+    w_b = v.bogie_mass * GRAVITY
+    w_w = v.wheelset_mass * GRAVITY
+    k = np.array([v.primary_stiffness] * 8 + [v.secondary_stiffness] * 4)
+    static = np.array([-(w_c + 2 * w_b) / 8] * 8 + [-w_c / 4] * 4)
+    n0 = np.full(8, (w_c + 2 * w_b + 4 * w_w) / 8)
+    return VerticalGeometry(mass, grav, np.array(springs), k, static, np.array(dampers),
+                            tuple(names), np.array(contacts), n0, tuple(cnames),
+                            np.array(coff), np.array(csides), xw, xb)
+
+
+@njit(cache=True)
+def hertz_force(penetration, contact_constant):
+    """Normal force of non-linear Hertz contact ``N = (δ/G)^{3/2}``, zero without contact [N]."""
+    if penetration <= 0.0:
+        return 0.0
+    return (penetration / contact_constant) ** 1.5
+
+
+@njit(cache=True)
+def hertz_energy(penetration, contact_constant):
+    """Elastic energy ``∫N dδ = (2/5)·G^{-3/2}·δ^{5/2}`` stored in a Hertz contact [J]."""
+    if penetration <= 0.0:
+        return 0.0
+    return 0.4 * penetration**2.5 / contact_constant**1.5
+
+
+@njit(cache=True)
+def rail_input(exc_r, exc_rd, dt, c, t, ramp_time):
+    """Rail height and its rate under contact ``c`` at time ``t`` (cubic Hermite on a grid).
+
+    The irregularity is faded in with ``w(t) = sin²(πt/2T)`` over the run-in time ``T`` so that
+    the run starts from rest without a jolt; statistics exclude the run-in.
+    """
+    n = exc_r.shape[1]
+    u = t / dt
+    k = int(u)
+    if k >= n - 1:
+        k = n - 2
+    if k < 0:
+        k = 0
+    s = u - k
+    h00 = 2 * s**3 - 3 * s**2 + 1
+    h10 = s**3 - 2 * s**2 + s
+    h01 = -2 * s**3 + 3 * s**2
+    h11 = s**3 - s**2
+    r = (h00 * exc_r[c, k] + h10 * dt * exc_rd[c, k] + h01 * exc_r[c, k + 1]
+         + h11 * dt * exc_rd[c, k + 1])
+    d00 = (6 * s**2 - 6 * s) / dt
+    d10 = 3 * s**2 - 4 * s + 1
+    d01 = (-6 * s**2 + 6 * s) / dt
+    d11 = 3 * s**2 - 2 * s
+    rd = (d00 * exc_r[c, k] + d10 * exc_rd[c, k] + d01 * exc_r[c, k + 1]
+          + d11 * exc_rd[c, k + 1])
+    if ramp_time > 0.0 and t < ramp_time:
+        a = 0.5 * np.pi * t / ramp_time
+        w = np.sin(a) ** 2
+        wd = np.pi / ramp_time * np.sin(a) * np.cos(a)
+        rd = w * rd + wd * r
+        r = w * r
+    return r, rd
+
+
+# output layout (after the quadrature block of n_d*N_POW damper powers + 1 rail power)
+def output_layout(n_dampers: int) -> dict[str, tuple[int, int]]:
+    """Slices of the flat output vector: name -> (start, length)."""
+    parts = [("damper_power", n_dampers * N_POW), ("rail_power", 1),
+             ("damper_outputs", n_dampers * L.NY), ("damper_x", n_dampers),
+             ("damper_v", n_dampers), ("contact_force", 8), ("acceleration", NDOF)]
+    out, pos = {}, 0
+    for name, n in parts:
+        out[name] = (pos, n)
+        pos += n
+    out["_total"] = (0, pos)
+    return out
+
+
+@njit(cache=True)
+def vertical_eval(t, z, args, dz, y):
+    """Right-hand side and outputs of the vertical vehicle with all its dampers."""
+    (mass, grav, sG, sk, s0, dG, cG, n0, g_hertz, dP, doff, dnz, exc_r, exc_rd, exc_dt,
+     ramp) = args
+    nd = dG.shape[0]
+    q = z[:NDOF]
+    qd = z[NDOF:2 * NDOF]
+    force = grav.copy()
+    for e in range(sG.shape[0]):
+        delta = 0.0
+        for i in range(NDOF):
+            delta += sG[e, i] * q[i]
+        f = s0[e] + sk[e] * delta
+        for i in range(NDOF):
+            force[i] -= sG[e, i] * f
+    base_out = nd * N_POW + 1
+    yd = np.empty(L.NY)
+    for d in range(nd):
+        x = 0.0
+        v = 0.0
+        for i in range(NDOF):
+            x += dG[d, i] * q[i]
+            v += dG[d, i] * qd[i]
+        o = doff[d]
+        m = dnz[d]
+        damper_eval(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
+        f = yd[L.Y_FORCE]
+        for i in range(NDOF):
+            force[i] -= dG[d, i] * f
+        for j in range(N_POW):
+            y[d * N_POW + j] = yd[L.POWER_FIRST + j]
+        for j in range(L.NY):
+            y[base_out + d * L.NY + j] = yd[j]
+        y[base_out + nd * L.NY + d] = x
+        y[base_out + nd * L.NY + nd + d] = v
+    p_rail = 0.0
+    cbase = base_out + nd * L.NY + 2 * nd
+    for c in range(cG.shape[0]):
+        r, rd = rail_input(exc_r, exc_rd, exc_dt, c, t, ramp)
+        zc = 0.0
+        for i in range(NDOF):
+            zc += cG[c, i] * q[i]
+        delta0 = g_hertz * n0[c] ** (2.0 / 3.0)
+        nf = hertz_force(delta0 + r - zc, g_hertz)
+        for i in range(NDOF):
+            force[i] += cG[c, i] * nf
+        p_rail += nf * rd
+        y[cbase + c] = nf
+    y[nd * N_POW] = p_rail
+    abase = cbase + cG.shape[0]
+    for i in range(NDOF):
+        dz[i] = qd[i]
+        acc = force[i] / mass[i]
+        dz[NDOF + i] = acc
+        y[abase + i] = acc
+
+
+@njit(cache=True)
+def vertical_stored_energy(z, args, t):
+    """Kinetic + spring + gravity + contact + damper-internal energy [J] (static state = 0)."""
+    (mass, grav, sG, sk, s0, dG, cG, n0, g_hertz, dP, doff, dnz, exc_r, exc_rd, exc_dt,
+     ramp) = args
+    q = z[:NDOF]
+    qd = z[NDOF:2 * NDOF]
+    e = 0.0
+    for i in range(NDOF):
+        e += 0.5 * mass[i] * qd[i] ** 2 - grav[i] * q[i]
+    for k in range(sG.shape[0]):
+        delta = 0.0
+        for i in range(NDOF):
+            delta += sG[k, i] * q[i]
+        e += s0[k] * delta + 0.5 * sk[k] * delta * delta
+    for c in range(cG.shape[0]):
+        r, _ = rail_input(exc_r, exc_rd, exc_dt, c, t, ramp)
+        zc = 0.0
+        for i in range(NDOF):
+            zc += cG[c, i] * q[i]
+        delta0 = g_hertz * n0[c] ** (2.0 / 3.0)
+        e += hertz_energy(delta0 + r - zc, g_hertz) - hertz_energy(delta0, g_hertz)
+    for d in range(dG.shape[0]):
+        x = 0.0
+        for i in range(NDOF):
+            x += dG[d, i] * q[i]
+        o = doff[d]
+        e += damper_stored_energy(dP[d], z[o:o + dnz[d]], x)
+    return e
+
+
+@njit(cache=True)
+def stored_energy_series(Z, args, times):
+    out = np.empty(Z.shape[0])
+    for k in range(Z.shape[0]):
+        out[k] = vertical_stored_energy(Z[k], args, times[k])
+    return out
