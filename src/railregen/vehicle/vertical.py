@@ -300,3 +300,39 @@ def stored_energy_series(Z, args, times):
     for k in range(Z.shape[0]):
         out[k] = vertical_stored_energy(Z[k], args, times[k])
     return out
+
+
+def equivalent_damping(damper) -> float:
+    """Equivalent linear coefficient of a damper for the linearised model [N·s/m].
+
+    Linear: its coefficient; bilinear: the low-speed slope (series stiffness ignored);
+    regenerative: the mean of compression and extension values of seed 002 eq. 12 with A²
+    (:func:`railregen.config.damper.quasi_static_damping`; valve, line and friction losses are
+    not linear and are left out).
+    """
+    from railregen.config.damper import (
+        BilinearDamper,
+        LinearDamper,
+        quasi_static_damping,
+    )
+
+    if isinstance(damper, LinearDamper):
+        return damper.damping
+    if isinstance(damper, BilinearDamper):
+        return damper.damping_low
+    return float(np.mean(quasi_static_damping(damper)))
+
+
+def linearise(geom: VerticalGeometry, contact_constant: float, damping: np.ndarray):
+    """Linear model ``M q̈ + C q̇ + K q = K_r r`` about static equilibrium, rigid track.
+
+    Hertz contact linearised at the static wheel load: ``k_H = dN/dδ = 1.5·N₀^{1/3}/G``.
+    ``damping`` holds the 12 damper coefficients (8 primary, then 4 secondary).
+    """
+    k_h = 1.5 * geom.contact_static ** (1.0 / 3.0) / contact_constant
+    M = np.diag(geom.mass)
+    K = (geom.spring_G.T * geom.spring_k) @ geom.spring_G + (geom.contact_G.T * k_h) @ \
+        geom.contact_G
+    C = (geom.damper_G.T * np.asarray(damping, float)) @ geom.damper_G
+    K_r = geom.contact_G.T * k_h
+    return M, C, K, K_r, np.zeros_like(K_r), k_h

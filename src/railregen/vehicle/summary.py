@@ -1,0 +1,87 @@
+"""Headline figures of a vehicle run (summary.json)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from railregen.analysis.comfort import nmv_simplified, sperling_index
+from railregen.analysis.power import damper_power_stats
+from railregen.errors import RailregenInputError
+
+
+def evaluation_slice(ds: xr.Dataset) -> slice:
+    k0 = int(np.searchsorted(ds["time"].values, ds.attrs["evaluation_start_s"] - 1e-12))
+    return slice(k0, None)
+
+
+def run_summary(ds: xr.Dataset) -> dict:
+    """Per-damper power, accelerations, comfort, wheel unloading, energy balance, solver figures.
+
+    Statistics exclude the run-in. Comfort: EN 12299 N_MV simplified method, vertical part only
+    (this model has no x or y accelerations), and Sperling Wz, at the carbody centre and above
+    both bogie pivots (seed 001 Table 7).
+    """
+    w = evaluation_slice(ds)
+    t = ds["time"].values[w]
+    fs = (t.size - 1) / (t[-1] - t[0])
+    cfg = json.loads(ds.attrs["config"])
+    dampers = []
+    for i, name in enumerate(ds["damper"].values):
+        st = damper_power_stats(
+            t, ds["damper_velocity"].values[w, i], ds["damper_force"].values[w, i],
+            ds["damper_power_in"].values[w, i], ds["damper_power_out"].values[w, i],
+            ds["damper_energy_power_in"].values[w, i], ds["damper_energy_power_out"].values[w, i],
+            ds["distance"].values[w])
+        dampers.append({"name": str(name), "type": ds.attrs["damper_types"][i], **st})
+    comfort = {}
+    for label in ("centre", "pivot1", "pivot2"):
+        a = ds[f"carbody_acceleration_{label}"].values[w]
+        # records shorter than the standards' windows (5 s N_MV, 2 s Sperling) give NaN
+        try:
+            nmv = nmv_simplified(fs, acceleration_z=a)
+            nmv_z, windows = nmv.nmv, nmv.n_windows
+        except RailregenInputError:
+            nmv_z, windows = float("nan"), 0
+        try:
+            wz = sperling_index(a, fs, "vertical")
+        except RailregenInputError:
+            wz = float("nan")
+        comfort[label] = {"nmv_vertical": nmv_z, "nmv_windows": windows, "sperling_z": wz}
+    q = ds["wheel_load"].values[w]
+    q0 = ds["wheel_load_static"].values
+    rail = ds["rail_work"].values
+    stored = ds["stored_energy"].values
+    e_damp = ds["damper_energy_power_in"].values[-1].sum()
+    balance = (rail[-1] - (stored[-1] - stored[0]) - e_damp) / rail[-1] if rail[-1] else np.nan
+    acc = ds["qddot"]
+    return {
+        "dampers": dampers,
+        "carbody_rms_acceleration_z_m_s2": float(np.std(
+            ds["carbody_acceleration_centre"].values[w])),
+        "carbody_rms_acceleration_z_pivots_m_s2": [
+            float(np.std(ds[f"carbody_acceleration_{p}"].values[w])) for p in ("pivot1", "pivot2")],
+        "bogie_rms_acceleration_z_m_s2": [float(np.std(acc.values[w, 3])),
+                                          float(np.std(acc.values[w, 6]))],
+        "wheelset_rms_acceleration_z_m_s2": [float(np.std(acc.values[w, 9 + 2 * j]))
+                                             for j in range(4)],
+        "comfort": {"nmv_vertical": comfort["centre"]["nmv_vertical"],
+                    "sperling_z": comfort["centre"]["sperling_z"],
+                    "positions": comfort,
+                    "note": "N_MV from the vertical (Wb-weighted z) term only: the vertical model "
+                            "has no x, y accelerations"},
+        "max_wheel_unloading_dQ_over_Q": float(np.max((q0 - q) / q0)),
+        "loss_of_contact_samples": int(np.sum(q <= 0.0)),
+        "energy_balance_error": float(balance),
+        "speed_kmh": float(ds.attrs["speed_m_s"] * 3.6),
+        "simulated_time_s": float(ds.attrs["simulated_time_s"]),
+        "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
+        "wall_time_s": float(ds.attrs["wall_time_s"]),
+        "real_time_factor": float(ds.attrs["simulated_time_s"] / ds.attrs["wall_time_s"]),
+        "solver": {k.removeprefix("solver_"): ds.attrs[k] for k in ds.attrs
+                   if k.startswith("solver_")},
+        "railregen_version": ds.attrs["railregen_version"],
+        "config": cfg,
+    }
