@@ -205,6 +205,67 @@ def run_load_sweep(cfg, resistances, out: Path):
 
 
 @app.command()
+def run(
+    scenario: Annotated[Path | None, typer.Argument(help="scenario YAML (optional)")] = None,
+    vehicle: Annotated[str | None, typer.Option(help="vehicle preset or YAML (crh380a)")] = None,
+    damper: Annotated[str | None, typer.Option(help="primary damper preset or YAML")] = None,
+    secondary_damper: Annotated[str | None, typer.Option(help="secondary damper")] = None,
+    speed: Annotated[float | None, typer.Option(help="speed (km/h)")] = None,
+    track: Annotated[str | None, typer.Option(help="irregularity spectrum name")] = None,
+    length: Annotated[float | None, typer.Option(help="evaluated track length (m)")] = None,
+    seed: Annotated[int | None, typer.Option(help="irregularity seed")] = None,
+    load: Annotated[str | None, typer.Option(help="tare, seated, laden or crush")] = None,
+    compare: Annotated[str | None, typer.Option(
+        help="also run this primary damper on the same track (e.g. linear)")] = None,
+    out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
+) -> None:
+    """Run the vertical vehicle on a track; write summary.json, results.nc, plots, report."""
+    from railregen.config.damper import load_damper
+    from railregen.config.scenario import load_scenario, scenario_from_dict
+    from railregen.track.irregularity import spectrum_set
+    from railregen.vehicle.report import run_to_dir
+
+    try:
+        data = load_scenario(scenario).model_dump() if scenario is not None else {}
+        for key, value in (("vehicle", vehicle), ("primary_damper", damper),
+                           ("secondary_damper", secondary_damper), ("speed_kmh", speed),
+                           ("track", track), ("length", length), ("seed", seed),
+                           ("load", load)):
+            if value is not None:
+                data[key] = value
+        sc = scenario_from_dict(data)
+        spectrum_set(sc.track)
+        if compare is not None:
+            load_damper(compare)
+        s = run_to_dir(sc, out, compare)
+    except RailregenInputError as exc:
+        _fail(exc)
+    prim = s["dampers"][0]
+    typer.echo(f"carbody RMS {s['carbody_rms_acceleration_z_m_s2']:.3f} m/s2, primary damper "
+               f"{prim['mean_input_power_W']:.2f} W in / {prim['mean_output_power_W']:.2f} W out,"
+               f" real-time factor {s['real_time_factor']:.2f}  -> {out}")
+
+
+@app.command()
+def modes(
+    vehicle: Annotated[str, typer.Option(help="vehicle preset or YAML")] = "crh380a",
+    damper: Annotated[str, typer.Option(help="primary damper")] = "linear",
+    secondary_damper: Annotated[str, typer.Option(help="secondary damper")] = "linear-secondary",
+    load: Annotated[str | None, typer.Option(help="tare, seated, laden or crush")] = None,
+) -> None:
+    """Natural frequencies, damping ratios and names of the linearised vehicle's modes."""
+    from railregen.config.scenario import scenario_from_dict
+    from railregen.vehicle.modes import vehicle_modes
+
+    try:
+        sc = scenario_from_dict({"vehicle": vehicle, "primary_damper": damper,
+                                 "secondary_damper": secondary_damper, "load": load})
+        typer.echo(vehicle_modes(sc).to_text())
+    except RailregenInputError as exc:
+        _fail(exc)
+
+
+@app.command()
 def demo(out: Annotated[Path, typer.Option(help="output directory")] = Path("demo-output")
          ) -> None:
     """The main demonstration: regenerative dampers on the virtual test rig, with a report."""

@@ -34,7 +34,7 @@ from numba.core.errors import NumbaPerformanceWarning
 
 # the iteration-matrix inverse is typed as a non-contiguous array by numba's type unification;
 # the products involved are tiny (n <= ~100), so the warning carries no information
-warnings.filterwarnings("ignore", category=NumbaPerformanceWarning, module=__name__)
+warnings.filterwarnings("ignore", category=NumbaPerformanceWarning)
 
 GAMMA = 2.0 - math.sqrt(2.0)
 D = GAMMA / 2.0

@@ -33,10 +33,10 @@ def _excitation(sc: Scenario, geom, rate: float):
     speed = sc.speed_kmh / 3.6
     span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
     total = sc.run_in + sc.length
-    if total <= span:
+    if sc.length <= span:
         raise RailregenInputError(
-            f"length = {sc.length:g} m: the track must be longer than the vehicle's wheel span "
-            f"({span:g} m) plus run-in")
+            f"length = {sc.length:g} m: the evaluated track must be longer than the vehicle's "
+            f"wheel span (allowed range ({span:g}, 200000] m)")
     irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
     duration = total / speed
     exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
