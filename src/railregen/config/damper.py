@@ -8,9 +8,9 @@ from typing import Annotated, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from railregen.config.errors import raise_input_error
+from railregen.config.errors import validate
 from railregen.damper import layout as L
 from railregen.damper.hydraulics import laminar_pipe_resistance
 from railregen.errors import RailregenInputError
@@ -172,11 +172,7 @@ def damper_from_dict(data: dict, source: str = "damper") -> LinearDamper | Bilin
     if "type" not in data:
         raise RailregenInputError(
             f"{source}.type: missing (allowed: linear, bilinear, regenerative)")
-    try:
-        return _DamperHolder.model_validate({"damper": data}).damper
-    except ValidationError as exc:
-        raise_input_error(exc, _DamperHolder, "")
-        raise  # pragma: no cover
+    return validate(_DamperHolder, {"damper": data}).damper
 
 
 def load_damper(name_or_path: str | Path) -> LinearDamper | BilinearDamper | RegenerativeDamper:

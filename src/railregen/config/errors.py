@@ -90,3 +90,12 @@ def raise_input_error(exc: ValidationError, model: type[BaseModel], prefix: str)
     if rng:
         text += f" (allowed range {rng})"
     raise RailregenInputError(text) from None
+
+
+def validate(model: type[BaseModel], data, prefix: str = ""):
+    """``model.model_validate(data)``, re-raising errors as one-line input errors."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise_input_error(exc, model, prefix)
+        raise  # pragma: no cover

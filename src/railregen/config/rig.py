@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, ValidationError
+from pydantic import Field
 
 from railregen.config.damper import DamperConfig, _Model, _q
-from railregen.config.errors import raise_input_error
+from railregen.config.errors import validate
 from railregen.errors import RailregenInputError
 
 
@@ -67,11 +67,7 @@ class RigConfig(_Model):
 
 def rig_config_from_dict(data: dict) -> RigConfig:
     """Validate a rig configuration mapping (one-line error naming the field on bad input)."""
-    try:
-        return RigConfig.model_validate(data)
-    except ValidationError as exc:
-        raise_input_error(exc, RigConfig, "")
-        raise  # pragma: no cover
+    return validate(RigConfig, data)
 
 
 def check_against_stroke(cfg: RigConfig, peak_displacement: float) -> None:

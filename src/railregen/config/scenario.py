@@ -6,10 +6,9 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import yaml
-from pydantic import ValidationError
 
 from railregen.config.damper import DamperConfig, _Model, _q, load_damper
-from railregen.config.errors import raise_input_error
+from railregen.config.errors import validate
 from railregen.config.vehicle import VehicleConfig, load_vehicle
 from railregen.errors import RailregenInputError
 
@@ -50,11 +49,7 @@ class Scenario(_Model):
 
 def scenario_from_dict(data: dict) -> Scenario:
     """Validate a scenario mapping (one-line error naming the field on bad input)."""
-    try:
-        sc = Scenario.model_validate(data)
-    except ValidationError as exc:
-        raise_input_error(exc, Scenario, "")
-        raise  # pragma: no cover
+    sc = validate(Scenario, data)
     sc.resolved_vehicle()
     sc.resolved_dampers()
     return sc

@@ -7,10 +7,9 @@ from pathlib import Path
 from typing import Annotated
 
 import yaml
-from pydantic import ValidationError
 
 from railregen.config.damper import _Model, _q
-from railregen.config.errors import raise_input_error
+from railregen.config.errors import validate
 from railregen.errors import RailregenInputError
 
 _M = _q("kg", gt=0, le=1e6)
@@ -85,8 +84,4 @@ def load_vehicle(name_or_path: str | Path) -> VehicleConfig:
 
 def vehicle_from_dict(data: dict) -> VehicleConfig:
     """Validate a vehicle mapping; one-line error naming the field on bad input."""
-    try:
-        return VehicleConfig.model_validate(data)
-    except ValidationError as exc:
-        raise_input_error(exc, VehicleConfig, "vehicle")
-        raise  # pragma: no cover
+    return validate(VehicleConfig, data, "vehicle")

@@ -12,6 +12,13 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def _window(ds: xr.Dataset) -> slice:
     k0 = int(np.searchsorted(ds["time"].values, ds.attrs["evaluation_start_s"] - 1e-12))
     return slice(k0, None)
@@ -32,20 +39,14 @@ def rig_figures(ds: xr.Dataset, out: Path, title: str = "") -> list[Path]:
     ax.set(xlabel="displacement (mm)", ylabel="force, tension + (kN)",
            title=f"{title} force–displacement loop")
     ax.grid(alpha=0.3)
-    paths.append(out / "force_displacement.png")
-    fig.tight_layout()
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out / "force_displacement.png"))
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.plot(v, f, lw=1)
     ax.set(xlabel="velocity (m/s)", ylabel="force, tension + (kN)",
            title=f"{title} force–velocity loop")
     ax.grid(alpha=0.3)
-    paths.append(out / "force_velocity.png")
-    fig.tight_layout()
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out / "force_velocity.png"))
 
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t, ds["power_in"].values, lw=1, label="input F·v")
@@ -54,10 +55,7 @@ def rig_figures(ds: xr.Dataset, out: Path, title: str = "") -> list[Path]:
     ax.set(xlabel="time (s)", ylabel="power (W)", title=f"{title} power")
     ax.legend()
     ax.grid(alpha=0.3)
-    paths.append(out / "power.png")
-    fig.tight_layout()
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out / "power.png"))
 
     fig, ax = plt.subplots(figsize=(8, 4))
     for name, label in (("p_cap", "chamber A (rod-free)"), ("p_rod", "chamber B (rod side)"),
@@ -66,10 +64,7 @@ def rig_figures(ds: xr.Dataset, out: Path, title: str = "") -> list[Path]:
     ax.set(xlabel="time (s)", ylabel="gauge pressure (bar)", title=f"{title} pressures")
     ax.legend()
     ax.grid(alpha=0.3)
-    paths.append(out / "pressures.png")
-    fig.tight_layout()
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out / "pressures.png"))
     return paths
 
 
@@ -89,8 +84,4 @@ def load_sweep_figure(sweep: xr.Dataset, out: Path, title: str = "") -> Path:
     for ax in axes:
         ax.grid(alpha=0.3)
     axes[0].set_title(f"{title} load-resistance trade-off")
-    fig.tight_layout()
-    path = out / "load_sweep.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "load_sweep.png")
