@@ -11,14 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.signal import welch  # noqa: E402
 
+from railregen.report.plots import _save  # noqa: E402
 from railregen.vehicle.summary import evaluation_slice  # noqa: E402
-
-
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
 
 
 def vehicle_figures(runs: dict, out: Path) -> list[str]:
