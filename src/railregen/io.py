@@ -12,17 +12,32 @@ import xarray as xr
 
 
 def _atomic(path: Path, write) -> Path:
+    """Call ``write(tmp_path)``, then rename the temporary file onto ``path``.
+
+    The file gets the usual permissions (mkstemp's 0600 widened by the umask), not 0600.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:
         write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
     return path
+
+
+def atomic_write(path: Path, writer, binary: bool = False) -> Path:
+    """Atomically write a file through ``writer(file_handle)`` (text UTF-8 or binary)."""
+    def w(tmp):
+        with open(tmp, "wb" if binary else "w", encoding=None if binary else "utf-8") as fh:
+            writer(fh)
+    return _atomic(path, w)
 
 
 def _clean(obj):
@@ -37,10 +52,7 @@ def _clean(obj):
 
 def write_json(data: dict, path: Path) -> Path:
     """Write JSON atomically (non-finite floats become null)."""
-    def w(tmp):
-        with open(tmp, "w", encoding="utf-8") as fh:
-            json.dump(_clean(data), fh, indent=2)
-    return _atomic(path, w)
+    return atomic_write(path, lambda fh: json.dump(_clean(data), fh, indent=2))
 
 
 def write_netcdf(ds: xr.Dataset, path: Path) -> Path:

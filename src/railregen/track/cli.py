@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Annotated
 
@@ -17,6 +15,7 @@ import typer
 from scipy import signal as ssig
 
 from railregen.errors import RailregenInputError
+from railregen.io import atomic_write
 from railregen.track.irregularity import (
     COMPONENTS,
     MAX_SPACING,
@@ -95,18 +94,7 @@ def log_band_average(omega, psd, omega_min, omega_max, per_decade=8):
 
 def _atomic_write(path, writer, binary=False):
     """Write through a temporary file in the same folder, then rename (design.md §5)."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb" if binary else "w", encoding=None if binary else "utf-8") as fh:
-            writer(fh)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, writer, binary=binary)
 
 
 def _plot(path, components, spacing, spec, lmin, lmax):
