@@ -118,12 +118,24 @@ def _newton(sys_eval, t, zbase, hd, args, minv, atol, rtol, zguess, fout, yout, 
 @njit
 def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol, h_max,
               substeps, max_steps):
+    """:func:`integrate_jac` with the dense finite-difference Jacobian of the whole system."""
+    return integrate_jac(sys_eval, _jacobian, args, z0, t_out, ny, power_first, power_last, rtol,
+                         atol, h_max, substeps, max_steps)
+
+
+@njit
+def integrate_jac(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_last, rtol, atol,
+                  h_max, substeps, max_steps):
     """Integrate ``dz/dt = f(t, z)`` and sample states and outputs on ``t_out``.
 
     Parameters
     ----------
     sys_eval : compiled function
         ``sys_eval(t, z, args, dz, y)``.
+    jac_fn : compiled function
+        ``jac_fn(sys_eval, t, z, args, f0, atol, jac, ytmp, stats)`` fills the Jacobian
+        ``jac = ∂f/∂z`` at ``(t, z)`` (``f0 = f(t, z)``); :func:`_jacobian` is the generic dense
+        finite-difference version, models may supply a structured one.
     args : tuple
         Passed through to ``sys_eval``.
     z0 : ndarray
@@ -200,7 +212,7 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
                 h_step = t_target - t
         if n > 0:
             if not have_jac:
-                _jacobian(sys_eval, t, z, args, f1, atol, jac, ytmp, stats)
+                jac_fn(sys_eval, t, z, args, f1, atol, jac, ytmp, stats)
                 have_jac = True
                 jac_current = True
                 h_factored = -1.0
@@ -286,7 +298,8 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
         jac_current = False
         if substeps == 0:
             fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
-            h = h_step * fac
+            # keep the step (and the factored iteration matrix) when growth would be small
+            h = h_step if 1.0 <= fac <= 1.5 else h_step * fac
         elif t >= t_out[k_next] - 1e-12 * max(1.0, abs(t_out[k_next])):
             Z[k_next] = z
             Y[k_next] = y1

@@ -13,7 +13,7 @@ from railregen.config.scenario import Scenario
 from railregen.damper import layout as L
 from railregen.damper.kernel import initial_state, n_states, state_scales
 from railregen.errors import RailregenInputError
-from railregen.solver.integrators import integrate
+from railregen.solver.integrators import integrate_jac
 from railregen.track.excitation import wheel_excitation
 from railregen.track.irregularity import synthesise_irregularity
 from railregen.track.speed import SpeedProfile
@@ -25,6 +25,7 @@ from railregen.vehicle.vertical import (
     output_layout,
     stored_energy_series,
     vertical_eval,
+    vertical_jacobian,
 )
 
 
@@ -85,7 +86,8 @@ def simulate(sc: Scenario) -> xr.Dataset:
     fs = sc.solver.sample_rate
     t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
     start = _time.perf_counter()
-    Z, Y, E, stats = integrate(vertical_eval, sysd["args"], sysd["z0"], t_out, ny, 0,
+    Z, Y, E, stats = integrate_jac(vertical_eval, vertical_jacobian, sysd["args"], sysd["z0"],
+                                   t_out, ny, 0,
                                nd * N_POW, sc.solver.rtol, sysd["atol_scale"] * sc.solver.rtol,
                                sc.solver.max_step, 0, 50_000_000)
     wall = _time.perf_counter() - start

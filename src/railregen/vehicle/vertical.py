@@ -336,3 +336,99 @@ def linearise(geom: VerticalGeometry, contact_constant: float, damping: np.ndarr
     C = (geom.damper_G.T * np.asarray(damping, float)) @ geom.damper_G
     K_r = geom.contact_G.T * k_h
     return M, C, K, K_r, np.zeros_like(K_r), k_h
+
+
+@njit(cache=True)
+def vertical_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
+    """Structured Jacobian ``∂f/∂z`` of :func:`vertical_eval` (same signature as the dense one).
+
+    The vehicle part is assembled from the kinematic matrices: springs ``k·GᵀG``, Hertz contacts
+    linearised at the current penetration ``k_H = 1.5·δ^{1/2}/G^{3/2}`` and each damper's
+    ``∂F/∂x·GᵀG``, ``∂F/∂v·GᵀG``. Only the damper kernels are differentiated numerically, each on
+    its own (``n_z + 2`` kernel calls per damper), instead of ``n`` calls of the whole right-hand
+    side; ``sys_eval`` and ``f0`` are not needed.
+    """
+    (mass, grav, sG, sk, s0, dG, cG, n0, g_hertz, dP, doff, dnz, exc_r, exc_rd, exc_dt,
+     ramp) = args
+    n = z.shape[0]
+    for i in range(n):
+        for j in range(n):
+            jac[i, j] = 0.0
+    kq = np.zeros((NDOF, NDOF))
+    cq = np.zeros((NDOF, NDOF))
+    q = z[:NDOF]
+    qd = z[NDOF:2 * NDOF]
+    for e in range(sG.shape[0]):
+        for i in range(NDOF):
+            if sG[e, i] != 0.0:
+                for j in range(NDOF):
+                    kq[i, j] += sk[e] * sG[e, i] * sG[e, j]
+    for c in range(cG.shape[0]):
+        r, _ = rail_input(exc_r, exc_rd, exc_dt, c, t, ramp)
+        zc = 0.0
+        for i in range(NDOF):
+            zc += cG[c, i] * q[i]
+        delta = g_hertz * n0[c] ** (2.0 / 3.0) + r - zc
+        if delta > 0.0:
+            kh = 1.5 * delta**0.5 / g_hertz**1.5
+            for i in range(NDOF):
+                if cG[c, i] != 0.0:
+                    for j in range(NDOF):
+                        kq[i, j] += kh * cG[c, i] * cG[c, j]
+    yb = np.empty(L.NY)
+    yp = np.empty(L.NY)
+    for d in range(dG.shape[0]):
+        x = 0.0
+        v = 0.0
+        for i in range(NDOF):
+            x += dG[d, i] * q[i]
+            v += dG[d, i] * qd[i]
+        o = doff[d]
+        m = dnz[d]
+        zl = z[o:o + m].copy()
+        dzb = np.empty(m)
+        dzp = np.empty(m)
+        damper_eval(dP[d], zl, x, v, dzb, yb)
+        f_base = yb[L.Y_FORCE]
+        stats[2] += 1
+        # displacement and velocity across the damper
+        for which in range(2):
+            base = x if which == 0 else v
+            h = 1.5e-8 * max(abs(base), 1e-3)
+            if which == 0:
+                damper_eval(dP[d], zl, x + h, v, dzp, yp)
+            else:
+                damper_eval(dP[d], zl, x, v + h, dzp, yp)
+            stats[2] += 1
+            dfd = (yp[L.Y_FORCE] - f_base) / h
+            col0 = 0 if which == 0 else NDOF
+            for i in range(NDOF):
+                if dG[d, i] != 0.0:
+                    for j in range(NDOF):
+                        if which == 0:
+                            kq[i, j] += dfd * dG[d, i] * dG[d, j]
+                        else:
+                            cq[i, j] += dfd * dG[d, i] * dG[d, j]
+            for a in range(m):
+                g = (dzp[a] - dzb[a]) / h
+                for j in range(NDOF):
+                    jac[o + a, col0 + j] += g * dG[d, j]
+        # the damper's own states
+        for b in range(m):
+            h = 1.5e-8 * max(abs(zl[b]), atol[o + b])
+            keep = zl[b]
+            zl[b] = keep + h
+            damper_eval(dP[d], zl, x, v, dzp, yp)
+            stats[2] += 1
+            zl[b] = keep
+            for a in range(m):
+                jac[o + a, o + b] = (dzp[a] - dzb[a]) / h
+            dfd = (yp[L.Y_FORCE] - f_base) / h
+            for i in range(NDOF):
+                jac[NDOF + i, o + b] = -dG[d, i] * dfd / mass[i]
+    for i in range(NDOF):
+        jac[i, NDOF + i] = 1.0
+        for j in range(NDOF):
+            jac[NDOF + i, j] = -kq[i, j] / mass[i]
+            jac[NDOF + i, NDOF + j] = -cq[i, j] / mass[i]
+    stats[3] += 1
