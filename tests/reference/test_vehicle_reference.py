@@ -135,3 +135,25 @@ def test_regenerative_primary_dampers_produce_power():
     assert all(d["mean_output_power_W"] > 0 for d in prim)
     assert all(0.05 < d["efficiency"] < 0.4513 for d in prim)
     assert L.NY > 0
+
+
+def test_random_track_time_domain_matches_frequency_domain():
+    # issue 4 acceptance 2: linear dampers, china-hsr at 350 km/h, 5 km (51 s); each time-domain
+    # mean square must agree with FRF x PSD within its statistical scatter eps (relative scatter
+    # of a mean square over the record, linear_analysis.mean_square_scatter): 3 eps, plus 2 %
+    # for the profile/cross-level cross term of one realisation and the Hertz non-linearity
+    from railregen.vehicle.frequency_domain import linear_prediction
+
+    sc = scenario_from_dict({"primary_damper": "linear", "length": 5000, "run_in": 200,
+                             "seed": 3})
+    duration = 5000 / (350 / 3.6)
+    fd = linear_prediction(sc, duration=duration)
+    s = run_summary(simulate(sc))
+    for i, d in enumerate(s["dampers"]):
+        eps = fd["mean_square_scatter"][i]
+        assert d["mean_input_power_W"] == pytest.approx(fd["damper_mean_power_W"][i],
+                                                        rel=3 * eps + 0.02)
+        assert d["rms_velocity_m_s"] == pytest.approx(fd["damper_rms_velocity_m_s"][i],
+                                                      rel=1.5 * eps + 0.01)
+    assert s["carbody_rms_acceleration_z_m_s2"] == pytest.approx(
+        fd["carbody_rms_acceleration_z_m_s2"], rel=1.5 * fd["mean_square_scatter"][-1] + 0.01)

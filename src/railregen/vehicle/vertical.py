@@ -338,7 +338,7 @@ def linearise(geom: VerticalGeometry, contact_constant: float, damping: np.ndarr
     return M, C, K, K_r, np.zeros_like(K_r), k_h
 
 
-@njit(cache=True)
+@njit  # not cached: takes a function argument (see solver.integrators)
 def vertical_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     """Structured Jacobian ``∂f/∂z`` of :func:`vertical_eval` (same signature as the dense one).
 
