@@ -1,13 +1,15 @@
 """Vehicle benchmark: real-time factor (simulated s / wall s, one core) of the vertical model.
 
-Cases: linear primary and secondary dampers (34 states); PSRDs in the 8 primary positions
-(66 states). Baseline, measured in the same run: scipy ``solve_ivp`` (Radau) on the same compiled
-right-hand side and the same structured Jacobian, same rtol and atol, started from the fast
-solution's state in mid-run (so both integrate the same stretch of random track); energies are
-not integrated by the reference, which only makes it cheaper. The reference covers a shorter
-window than the fast run (Radau with a Python-level right-hand side is slow); real-time factors
-are per simulated second, so the ratio is fair as long as the window is statistically like the
-rest of the run. Prints figures, asserts nothing. Run: ``python benchmarks/vehicle.py``.
+Cases: linear primary and secondary dampers (34 states); PSRDs, then HERDs, in the 8 primary
+positions (58 states: 3 per damper with the quasi-steady line node); linear primary dampers with
+the HERD secondary damper (no accumulator, 4 states each). Baseline, measured in the same run:
+scipy ``solve_ivp`` (Radau) on the same compiled right-hand side and the same structured
+Jacobian, same rtol and atol, started from the fast solution's state in mid-run (so both
+integrate the same stretch of random track); energies are not integrated by the reference, which
+only makes it cheaper. The reference covers a shorter window than the fast run (Radau with a
+Python-level right-hand side is slow); real-time factors are per simulated second, so the ratio
+is fair as long as the window is statistically like the rest of the run. Prints figures, asserts
+nothing. Run: ``python benchmarks/vehicle.py``.
 """
 
 import time
@@ -20,9 +22,9 @@ from railregen.config.scenario import scenario_from_dict
 from railregen.vehicle.vertical import N_POW, output_layout, vertical_eval, vertical_jacobian
 
 
-def fast(primary: str, length: float, rtol: float):
-    sc = scenario_from_dict({"primary_damper": primary, "length": length, "run_in": 50,
-                             "solver": {"rtol": rtol}})
+def fast(primary: str, length: float, rtol: float, secondary: str = "linear-secondary"):
+    sc = scenario_from_dict({"primary_damper": primary, "secondary_damper": secondary,
+                             "length": length, "run_in": 50, "solver": {"rtol": rtol}})
     sysd = run.build_system(sc)
     nd = len(sysd["configs"])
     ny = output_layout(nd)["_total"][1]
@@ -70,15 +72,19 @@ def reference(sc, sysd, t_out, Z, window: float):
 
 
 def main():
-    fast("linear", 30.0, 1e-4)  # compile
-    for primary, length, window in (("linear", 400.0, 1.0), ("psrd", 100.0, 0.1)):
+    fast("linear", 30.0, 1e-4)  # compile the explicit path
+    fast("psrd", 30.0, 1e-4)  # and the implicit one (not cached on disk: function arguments)
+    cases = (("linear", "linear-secondary", 400.0, 1.0), ("psrd", "linear-secondary", 100.0, 0.1),
+             ("herd", "linear-secondary", 100.0, 0.1), ("linear", "herd-secondary", 200.0, 0.3))
+    for primary, secondary, length, window in cases:
         for rtol in (1e-4, 1e-3):
-            sc, sysd, t_out, Z, st, rtf = fast(primary, length, rtol)
+            sc, sysd, t_out, Z, st, rtf = fast(primary, length, rtol, secondary)
             ref, ref_steps = reference(sc, sysd, t_out, Z, window)
-            print(f"{primary:7s} rtol {rtol:g}: {Z.shape[1]} states, real-time factor {rtf:.3g} "
-                  f"({st[0] / t_out[-1]:.0f} steps/s, {st[4]} Newton failures, {st[3]} Jacobians"
-                  f" over {t_out[-1]:.2f} s); scipy Radau, same RHS and Jacobian, {window:g} s "
-                  f"window: {ref:.3g} ({ref_steps / window:.0f} steps/s) -> {rtf / ref:.1f}x")
+            print(f"{primary}/{secondary} rtol {rtol:g}: {Z.shape[1]} states, real-time factor "
+                  f"{rtf:.3g} ({st[0] / t_out[-1]:.0f} steps/s, {st[4]} Newton failures, "
+                  f"{st[3]} Jacobians over {t_out[-1]:.2f} s); scipy Radau, same RHS and "
+                  f"Jacobian, {window:g} s window: {ref:.3g} ({ref_steps / window:.0f} steps/s) "
+                  f"-> {rtf / ref:.1f}x", flush=True)
 
 
 if __name__ == "__main__":

@@ -161,3 +161,35 @@ def test_stroke_limit_rejected_before_run():
 
     with pytest.raises(RailregenInputError, match="half the stroke"):
         simulate_rig(_rig(damper_from_dict(load_damper("herd").model_dump()), amplitude=0.08))
+
+
+# scipy's finite-difference Jacobian overflows its step factor on the 1e9/s port mode of the
+# compliant line (harmless: it falls back to a smaller step)
+@pytest.mark.filterwarnings("ignore:overflow encountered in multiply:RuntimeWarning")
+@pytest.mark.parametrize("name", ["psrd", "herd"])
+def test_quasi_steady_line_equals_compliant_line(name, monkeypatch):
+    # the line compliance behind the accumulator port relaxes in ~1 ns (C_line/g_port): the
+    # quasi-steady node (default with an accumulator) against the compliant line, both by scipy
+    # Radau at rtol 1e-7, at 8 Hz where the HERD's empty accumulator leaves the line compliance
+    # in charge (the shaft-line oscillation rides on every stroke)
+    import railregen.rig as rig_module
+    from railregen.config.damper import to_params
+    from railregen.damper import layout as L
+
+    cfg = _rig(load_damper(name), frequency=8.0, amplitude=0.002, cycles=2, method="reference",
+               rtol=1e-7)
+    quasi = rig_summary(simulate_rig(cfg))
+
+    def compliant(damper):
+        p = to_params(damper)
+        p[L.LINE_MODEL] = L.LINE_COMPLIANT
+        return p
+
+    monkeypatch.setattr(rig_module, "to_params", compliant)
+    ds = simulate_rig(cfg)
+    assert "state_p_line" in ds
+    full = rig_summary(ds)
+    for key in ("mean_output_power_W", "mean_input_power_W", "peak_force_N"):
+        assert quasi[key] == pytest.approx(full[key], rel=1e-5), key
+    assert abs(quasi["energy_balance_error"]) < 1e-6
+    assert abs(full["energy_balance_error"]) < 1e-5

@@ -256,3 +256,42 @@ def spring_accumulator_state(volume, capacity, preload_gauge, compliance, stop_s
     s, ds = softplus(volume, width)
     lp, le = _spring_law(s, capacity, preload_gauge, compliance, stop_stiffness)
     return _with_empty_stop(volume, lp, le, s, ds, preload_gauge, stop_stiffness)
+
+
+@njit(cache=True)
+def _stop_blend_stiffness(volume, law_p, law_k, s, ds, width, preload_gauge, stop_stiffness):
+    """``dP/dV`` of :func:`_with_empty_stop` (``law_k = dP_law/ds``, ``ds/dV = ds·(1 − ds)/w``)."""
+    dds = ds * (1.0 - ds) / width
+    gap = volume - s
+    return (law_k * ds * ds + law_p * dds - dds * (preload_gauge + stop_stiffness * gap)
+            + (1.0 - ds) * (1.0 - ds) * stop_stiffness)
+
+
+@njit(cache=True)
+def gas_accumulator_stiffness(volume, capacity, preload_gauge, polytropic_exponent, atmospheric,
+                              stop_stiffness):
+    """``dP/dV`` [Pa/m³] of :func:`gas_accumulator_state` (same arguments).
+
+    The polytropic law gives ``dP/dV = k·P_abs/(V_ac − V)`` (seed 002 eq. 3 divided by the flow);
+    the empty-stop blend is differentiated exactly, so that this is the slope of the pressure that
+    :func:`gas_accumulator_state` returns.
+    """
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    lp, _ = _gas_law(s, capacity, preload_gauge, polytropic_exponent, atmospheric)
+    v_gas = capacity - s
+    if v_gas > 1e-6 * capacity:
+        lk = polytropic_exponent * (lp + atmospheric) / v_gas
+    else:
+        lk = 0.0  # clamped gas volume (see _gas_law)
+    return _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+
+
+@njit(cache=True)
+def spring_accumulator_stiffness(volume, capacity, preload_gauge, compliance, stop_stiffness):
+    """``dP/dV`` [Pa/m³] of :func:`spring_accumulator_state` (same arguments)."""
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    lp, _ = _spring_law(s, capacity, preload_gauge, compliance, stop_stiffness)
+    lk = 1.0 / compliance if s <= capacity else stop_stiffness
+    return _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)

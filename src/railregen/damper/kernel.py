@@ -10,6 +10,7 @@ from railregen.damper.regenerative import (
     accumulator_state,
     regenerative_eval,
     regenerative_stored_energy,
+    state_shift,
 )
 
 
@@ -34,8 +35,10 @@ def n_states(p: np.ndarray) -> int:
     """Number of internal states of the damper described by ``p``."""
     kind = int(p[L.KIND])
     if kind == L.REGENERATIVE:
-        # chamber pressures are states only with compressible chambers
-        return L.NZ_REGEN if p[L.COMPRESSIBLE] > 0.5 else L.NZ_REGEN - 2
+        # chamber pressures are states only with compressible chambers, the line pressure only
+        # without the quasi-steady line node
+        n = L.NZ_REGEN if p[L.COMPRESSIBLE] > 0.5 else L.NZ_REGEN - 2
+        return n - state_shift(p)
     return 1 if p[L.K_SERIES] > 0.0 else 0
 
 
@@ -43,15 +46,22 @@ def state_names(p: np.ndarray) -> tuple[str, ...]:
     """Names of the damper's internal states, in state-vector order."""
     if int(p[L.KIND]) == L.REGENERATIVE:
         names = ("p_line", "v_accumulator", "omega", "current", "p_cap_state", "p_rod_state")
-        return names[:n_states(p)]
+        sh = state_shift(p)
+        return names[sh:sh + n_states(p)]
     return ("x_element",) if p[L.K_SERIES] > 0.0 else ()
 
 
 def state_scales(p: np.ndarray) -> np.ndarray:
     """Typical magnitude of each state, used as absolute tolerance scale by the integrator."""
     if int(p[L.KIND]) == L.REGENERATIVE:
-        v_scale = max(p[L.ACC_CAPACITY], 1e-5) if int(p[L.ACC_KIND]) else 1.0
-        return np.array([1e6, v_scale, 100.0, 1.0, 1e6, 1e6])[:n_states(p)]
+        sh = state_shift(p)
+        if sh:
+            # the accumulator volume carries the line pressure: scale it so that its tolerance
+            # is that of a 1 MPa pressure on the stiffest part of the law, the empty stop
+            v_scale = 1e6 / p[L.ACC_STOP]
+        else:
+            v_scale = max(p[L.ACC_CAPACITY], 1e-5) if int(p[L.ACC_KIND]) else 1.0
+        return np.array([1e6, v_scale, 100.0, 1.0, 1e6, 1e6])[sh:sh + n_states(p)]
     return np.array([1e-3]) if p[L.K_SERIES] > 0.0 else np.zeros(0)
 
 
@@ -65,7 +75,7 @@ def initial_state(p: np.ndarray, x0: float) -> np.ndarray:
     z = np.zeros(n)
     if int(p[L.KIND]) == L.REGENERATIVE:
         if int(p[L.ACC_KIND]) != L.ACC_NONE:
-            z[L.S_V_ACC] = brentq(lambda vol: accumulator_state(p, vol)[0],
+            z[L.S_V_ACC - state_shift(p)] = brentq(lambda vol: accumulator_state(p, vol)[0],
                                   -10.0 * max(p[L.ACC_PRELOAD], 1e4) / p[L.ACC_STOP], 0.0,
                                   xtol=1e-30, rtol=1e-15)
     elif n == 1:

@@ -71,9 +71,19 @@ K_EMF = 46         # K_E [V·s/rad]
 INDUCTANCE = 47    # L_G [H]
 R_INTERNAL = 48    # R_in [Ω]
 R_LOAD = 49        # R_B / R_ex [Ω]
-NP = 50
+# high-pressure line formulation (see regenerative.py): LINE_AUTO (0, what to_params leaves) takes
+# the quasi-steady line node when an accumulator is present, LINE_COMPLIANT keeps the line
+# pressure as a state behind the accumulator port
+LINE_MODEL = 50
+NP = 51
+
+# line formulations (p[LINE_MODEL])
+LINE_AUTO = 0
+LINE_COMPLIANT = 1
 
 # --- state slots of a regenerative damper -------------------------------------------------------
+# with the quasi-steady line node (accumulator present) p_line is not a state: the other slots
+# shift down by one (regenerative.state_shift)
 S_P_LINE = 0
 S_V_ACC = 1
 S_OMEGA = 2

@@ -11,10 +11,16 @@ Formulation (design.md §3, "choose formulations that are well posed"):
   bridge-port pressure is the unique root of a strictly monotone flow balance (check valves carry a
   tiny leakage, so the root exists also at rest). Optional compressible chambers make ``p_A``,
   ``p_B`` states with ``dp/dt = β/V·(Q_in − dV/dt)``;
-* the high-pressure line has a physical compliance (line volume / effective bulk modulus), so that
-  the line pressure is a state and the circuit without accumulator (seed 002's secondary HERD) is
-  well posed; the stiff accumulator port and line compliance call for the implicit integrator of
-  :mod:`railregen.solver.integrators`;
+* the high-pressure line has a physical compliance ``C_line`` (line volume / effective bulk
+  modulus). Without accumulator (seed 002's secondary HERD) the line pressure is a state, which
+  keeps the circuit well posed. Behind an accumulator port the line relaxes onto the accumulator
+  in ``C_line/g_port`` ≈ 1 ns (an eigenvalue of −1.2e9 1/s) with a drop of a few Pa, so by default
+  it is the quasi-steady node of the accumulator: ``p_line = P_acc(V)`` and
+  ``dV/dt = (Q_bridge − Q_motor)/(1 + C_line·dP_acc/dV)`` (singular-perturbation limit; the
+  line is not a state, the later state slots shift down by one, :func:`state_shift`).
+  ``p[LINE_MODEL] = LINE_COMPLIANT`` keeps the line as a state behind the port, for checks
+  (identical to 1e-6 in mean power on the rig). The stiff stages (valves, accumulator stop, line
+  on the empty stop) call for the implicit integrator of :mod:`railregen.solver.integrators`;
 * shaft speed and current are states (``J_t > 0``, ``L_G > 0``); ``L_G = 0`` makes the current
   algebraic and ``J_t = L_G = 0`` the whole motor–generator algebraic (the quasi-static limit of
   seed 002 eq. 8).
@@ -36,8 +42,10 @@ from railregen.damper.hydraulics import (
     check_valve_flow_slope,
     check_valve_inverse,
     gas_accumulator_state,
+    gas_accumulator_stiffness,
     regularised_sqrt,
     spring_accumulator_state,
+    spring_accumulator_stiffness,
 )
 
 
@@ -67,15 +75,21 @@ def _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak):
 
     With ``q > 0`` the line valve carries it (the tank valve is closed, ``p > 0``), with ``q < 0``
     the tank valve; in both cases the balance of the conducting valve's law with the two valves'
-    leakage is ``C_cv·R(O(ΔP − P_crack)) = |q| − g_leak·(p_line + 2ΔP)`` for its pressure drop
-    ``ΔP`` (``ΔP = p − p_line``, resp. ``−p``). The leakage term is tiny, so two fixed-point passes
-    of the closed-form inverse (:func:`check_valve_inverse`) reach machine precision (each pass
-    shrinks the error by ``2·g_leak/(∂Q/∂ΔP)`` < 1e-4).
+    leakage is ``h(ΔP) = C_cv·R(O(ΔP − P_crack)) + g_leak·(p_line + 2ΔP) − |q| = 0`` for its
+    pressure drop ``ΔP`` (``ΔP = p − p_line``, resp. ``−p``). The closed-form inverse
+    (:func:`check_valve_inverse`) solves it without the leakage; two Newton steps on ``h`` add the
+    leakage (the first needs only the slope: the valve part of ``h`` vanishes at the inverse). The
+    leakage shifts ``ΔP`` by ``δ = g_leak·(p_line + 2ΔP)/h'`` (up to a few hundred Pa where a wide
+    open valve is soft); each step squares the relative error ``δ·h''/h'``, so two reach machine
+    precision (tested against a bracketed root). This replaced three closed-form inversions (two
+    fixed-point passes): the same root at 40 % of the cost.
     """
     qa = abs(q_fixed)
     dp = check_valve_inverse(qa, c, crack, ptr)
-    for _ in range(2):
-        dp = check_valve_inverse(qa - leak * (p_line + 2.0 * dp), c, crack, ptr)
+    # h' = slope of the open valve (with its leakage) + the closed valve's leakage
+    dp -= leak * (p_line + 2.0 * dp) / (check_valve_flow_slope(dp, c, crack, ptr, leak) + leak)
+    h = check_valve_flow(dp, c, crack, ptr, leak) + leak * (p_line + dp) - qa
+    dp -= h / (check_valve_flow_slope(dp, c, crack, ptr, leak) + leak)
     return p_line + dp if q_fixed > 0.0 else -dp
 
 
@@ -102,7 +116,20 @@ def solve_port_pressure(q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
         else:
             p = 0.5 * p_line
     else:
-        p = p_chamber
+        # compressible: the pipe (resistance r) in series with the conducting valve taken as a
+        # plain orifice from its cracking pressure, (Δ − u)/r = C·sqrt(u) with Δ the chamber
+        # pressure beyond cracking: a quadratic in sqrt(u)
+        d_line = p_chamber - p_line - crack
+        d_tank = -p_chamber - crack
+        rc = r_pipe * c
+        if d_line > 0.0:
+            s = 2.0 * d_line / (rc + math.sqrt(rc * rc + 4.0 * d_line))
+            p = p_line + crack + s * s
+        elif d_tank > 0.0:
+            s = 2.0 * d_tank / (rc + math.sqrt(rc * rc + 4.0 * d_tank))
+            p = -crack - s * s
+        else:
+            p = p_chamber
     lo = -math.inf
     hi = math.inf
     for _ in range(200):
@@ -178,6 +205,31 @@ def accumulator_state(p, volume):
 
 
 @njit(cache=True)
+def accumulator_stiffness(p, volume):
+    """``dP/dV`` [Pa/m³] of the configured accumulator's pressure (0 without accumulator)."""
+    kind = int(p[L.ACC_KIND])
+    if kind == L.ACC_GAS:
+        return gas_accumulator_stiffness(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
+                                         p[L.ACC_EXPONENT], p[L.P_ATM], p[L.ACC_STOP])
+    if kind == L.ACC_SPRING:
+        return spring_accumulator_stiffness(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
+                                            p[L.ACC_COMPLIANCE], p[L.ACC_STOP])
+    return 0.0
+
+
+@njit(cache=True)
+def line_is_quasi_steady(p):
+    """Whether the high-pressure line is the quasi-steady node of the accumulator (see module)."""
+    return int(p[L.ACC_KIND]) != L.ACC_NONE and int(p[L.LINE_MODEL]) != L.LINE_COMPLIANT
+
+
+@njit(cache=True)
+def state_shift(p):
+    """1 when ``p_line`` is not a state (quasi-steady line node): the later slots move down."""
+    return 1 if line_is_quasi_steady(p) else 0
+
+
+@njit(cache=True)
 def chamber_volumes(p, x):
     """Volumes of chambers A and B [m³] at extension ``x`` measured from mid-stroke."""
     half = 0.5 * p[L.STROKE]
@@ -195,7 +247,9 @@ def regenerative_eval(p, z, x, v, dz, y):
     p : ndarray
         Parameter vector (layout :mod:`railregen.damper.layout`).
     z : ndarray
-        The damper's 6 states ``[p_line, V_acc, ω, I, p_A, p_B]`` [Pa, m³, rad/s, A, Pa, Pa].
+        The damper's states ``[p_line, V_acc, ω, I, p_A, p_B]`` [Pa, m³, rad/s, A, Pa, Pa]:
+        without ``p_line`` for the quasi-steady line node (an accumulator), without ``p_A, p_B``
+        for incompressible chambers (:func:`railregen.damper.kernel.state_names`).
     x, v : float
         Extension from mid-stroke [m] and extension rate [m/s] across the damper.
     dz : ndarray
@@ -221,14 +275,27 @@ def regenerative_eval(p, z, x, v, dz, y):
     ptr = p[L.CV_PTRANS]
     leak = p[L.CV_LEAK]
     r_pipe = p[L.R_PIPE]
-    p_line = z[L.S_P_LINE]
     nan = math.nan
+    qs = line_is_quasi_steady(p)
+    sh = 1 if qs else 0
+    i_v = L.S_V_ACC - sh
+    i_w = L.S_OMEGA - sh
+    i_i = L.S_CURRENT - sh
+    i_pa = L.S_P_CAP - sh
+    i_pb = L.S_P_ROD - sh
+    k_acc = 0.0
+    if qs:
+        # quasi-steady line node: the line sits at the accumulator pressure
+        p_line, _ = accumulator_state(p, z[i_v])
+        k_acc = accumulator_stiffness(p, z[i_v])
+    else:
+        p_line = z[L.S_P_LINE]
 
     # --- cylinder and rectifier bridge -------------------------------------------------------
     v_a, v_b = chamber_volumes(p, x)
     if p[L.COMPRESSIBLE] > 0.5:
-        pa = z[L.S_P_CAP]
-        pb = z[L.S_P_ROD]
+        pa = z[i_pa]
+        pb = z[i_pb]
         if r_pipe > 0.0:
             port_a = solve_port_pressure(nan, pa, r_pipe, p_line, c, crack, ptr, leak)
             port_b = solve_port_pressure(nan, pb, r_pipe, p_line, c, crack, ptr, leak)
@@ -242,8 +309,8 @@ def regenerative_eval(p, z, x, v, dz, y):
             qb = check_valve_flow(pb - p_line, c, crack, ptr, leak) - check_valve_flow(
                 -pb, c, crack, ptr, leak)
         beta = p[L.BULK_MODULUS]
-        dz[L.S_P_CAP] = beta / v_a * (-qa - a_a * v)
-        dz[L.S_P_ROD] = beta / v_b * (-qb + a_b * v)
+        dz[i_pa] = beta / v_a * (-qa - a_a * v)
+        dz[i_pb] = beta / v_b * (-qb + a_b * v)
         # linear bulk-modulus law with varying volume is not exactly conservative
         y[L.Y_COMPRESSIBILITY_RESIDUAL] = -0.5 * (pa * pa * a_a * v - pb * pb * a_b * v) / beta
     else:
@@ -253,7 +320,7 @@ def regenerative_eval(p, z, x, v, dz, y):
         port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
         pa = port_a + r_pipe * qa
         pb = port_b + r_pipe * qb
-        # incompressible chambers carry no pressure states (the damper has 4 states)
+        # incompressible chambers carry no pressure states
     q1 = check_valve_flow(port_a - p_line, c, crack, ptr, leak)  # A -> line
     q2 = check_valve_flow(-port_a, c, crack, ptr, leak)  # tank -> A
     q3 = check_valve_flow(port_b - p_line, c, crack, ptr, leak)  # B -> line
@@ -262,27 +329,19 @@ def regenerative_eval(p, z, x, v, dz, y):
     loss_cv = q1 * (port_a - p_line) + q2 * (-port_a) + q3 * (port_b - p_line) + q4 * (-port_b)
     loss_pipe = r_pipe * (qa * qa + qb * qb)
 
-    # --- accumulator ------------------------------------------------------------------------------
-    q_acc = 0.0
-    p_acc = 0.0
-    if int(p[L.ACC_KIND]) != L.ACC_NONE:
-        p_acc, _ = accumulator_state(p, z[L.S_V_ACC])
-        q_acc = p[L.ACC_PORT] * regularised_sqrt(p_line - p_acc, p[L.ACC_PTRANS])
-    dz[L.S_V_ACC] = q_acc
-
     # --- motor, shaft, generator -----------------------------------------------------------------
     r_total = p[L.R_INTERNAL] + p[L.R_LOAD]
     if p[L.INERTIA] > 0.0:
-        omega = z[L.S_OMEGA]
+        omega = z[i_w]
     else:
-        current_fixed = z[L.S_CURRENT] if p[L.INDUCTANCE] > 0.0 else nan
+        current_fixed = z[i_i] if p[L.INDUCTANCE] > 0.0 else nan
         omega = solve_quasistatic_speed(p, p_line, current_fixed)
     if p[L.INDUCTANCE] > 0.0:
-        current = z[L.S_CURRENT]
-        dz[L.S_CURRENT] = (p[L.K_EMF] * omega - current * r_total) / p[L.INDUCTANCE]
+        current = z[i_i]
+        dz[i_i] = (p[L.K_EMF] * omega - current * r_total) / p[L.INDUCTANCE]
     else:
         current = p[L.K_EMF] * omega / r_total
-        dz[L.S_CURRENT] = 0.0
+        dz[i_i] = 0.0
     q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
     q_leak = motor_leakage_flow(q_ideal, p_line, p[L.ETA_VOL], p[L.P_LEAK_SCALE])
     q_motor = q_ideal + q_leak
@@ -291,12 +350,28 @@ def regenerative_eval(p, z, x, v, dz, y):
     t_motor = motor_torque(t_ideal, omega, p[L.ETA_MECH])
     t_fric = friction_torque(omega, p[L.T_FRICTION], p[L.W_FRICTION], p[L.B_VISCOUS])
     if p[L.INERTIA] > 0.0:
-        dz[L.S_OMEGA] = (t_motor - p[L.K_TORQUE] * current - t_fric) / p[L.INERTIA]
+        dz[i_w] = (t_motor - p[L.K_TORQUE] * current - t_fric) / p[L.INERTIA]
     else:
-        dz[L.S_OMEGA] = 0.0
+        dz[i_w] = 0.0
 
-    # --- high-pressure line ---------------------------------------------------------------------
-    dz[L.S_P_LINE] = (q_delivered - q_motor - q_acc) * p[L.BULK_LINE] / p[L.V_LINE]
+    # --- high-pressure line and accumulator ----------------------------------------------------
+    c_line = p[L.V_LINE] / p[L.BULK_LINE]
+    q_acc = 0.0
+    p_acc = 0.0
+    loss_port = 0.0
+    if qs:
+        # one node of compliance C_line + dV/dP: the accumulator takes the net flow less what
+        # compresses the line oil, (C_line·dP/dV)·dV/dt
+        p_acc = p_line
+        q_acc = (q_delivered - q_motor) / (1.0 + c_line * k_acc)
+        dz[i_v] = q_acc
+    else:
+        if int(p[L.ACC_KIND]) != L.ACC_NONE:
+            p_acc, _ = accumulator_state(p, z[L.S_V_ACC])
+            q_acc = p[L.ACC_PORT] * regularised_sqrt(p_line - p_acc, p[L.ACC_PTRANS])
+            loss_port = (p_line - p_acc) * q_acc
+        dz[L.S_V_ACC] = q_acc
+        dz[L.S_P_LINE] = (q_delivered - q_motor - q_acc) / c_line
 
     # --- force and power accounting -------------------------------------------------------------
     f_seal = p[L.F_SEAL] * math.tanh(v / p[L.V_SEAL])
@@ -325,7 +400,7 @@ def regenerative_eval(p, z, x, v, dz, y):
     y[L.Y_LOSS_MOTOR_MECHANICAL] = (t_ideal - t_motor) * omega
     y[L.Y_LOSS_SHAFT_FRICTION] = t_fric * omega
     y[L.Y_LOSS_SEAL_FRICTION] = f_seal * v
-    y[L.Y_LOSS_ACCUMULATOR_PORT] = (p_line - p_acc) * q_acc
+    y[L.Y_LOSS_ACCUMULATOR_PORT] = loss_port
     y[L.Y_LOSS_GENERATOR_COPPER] = current * current * p[L.R_INTERNAL]
     y[L.Y_LOSS_GENERATOR_CONVERSION] = (p[L.K_TORQUE] - p[L.K_EMF]) * current * omega
     y[L.Y_POWER_OUT] = current * current * p[L.R_LOAD]
@@ -333,15 +408,25 @@ def regenerative_eval(p, z, x, v, dz, y):
 
 @njit(cache=True)
 def regenerative_stored_energy(p, z, x):
-    """Energy stored in the damper [J]: line/chamber compliance, accumulator, shaft, inductor."""
-    e = 0.5 * p[L.V_LINE] / p[L.BULK_LINE] * z[L.S_P_LINE] ** 2
-    if int(p[L.ACC_KIND]) != L.ACC_NONE:
-        e += accumulator_state(p, z[L.S_V_ACC])[1]
+    """Energy stored in the damper [J]: line/chamber compliance, accumulator, shaft, inductor.
+
+    With the quasi-steady line node the line oil is compressed to the accumulator pressure.
+    """
+    sh = state_shift(p)
+    c_line = p[L.V_LINE] / p[L.BULK_LINE]
+    if sh:
+        p_acc, e = accumulator_state(p, z[L.S_V_ACC - 1])
+        e += 0.5 * c_line * p_acc * p_acc
+    else:
+        e = 0.5 * c_line * z[L.S_P_LINE] ** 2
+        if int(p[L.ACC_KIND]) != L.ACC_NONE:
+            e += accumulator_state(p, z[L.S_V_ACC])[1]
     if p[L.INERTIA] > 0.0:
-        e += 0.5 * p[L.INERTIA] * z[L.S_OMEGA] ** 2
+        e += 0.5 * p[L.INERTIA] * z[L.S_OMEGA - sh] ** 2
     if p[L.INDUCTANCE] > 0.0:
-        e += 0.5 * p[L.INDUCTANCE] * z[L.S_CURRENT] ** 2
+        e += 0.5 * p[L.INDUCTANCE] * z[L.S_CURRENT - sh] ** 2
     if p[L.COMPRESSIBLE] > 0.5:
         v_a, v_b = chamber_volumes(p, x)
-        e += 0.5 * (v_a * z[L.S_P_CAP] ** 2 + v_b * z[L.S_P_ROD] ** 2) / p[L.BULK_MODULUS]
+        e += 0.5 * (v_a * z[L.S_P_CAP - sh] ** 2 + v_b * z[L.S_P_ROD - sh] ** 2) / \
+            p[L.BULK_MODULUS]
     return e

@@ -19,6 +19,12 @@ interpolated state. A fixed-step mode
 Power channels of the outputs are integrated to energies with the same stage weights as the states,
 so that the energy balance closes to the integration tolerance, not to a post-hoc quadrature error.
 
+Each stage is solved by simplified Newton (:func:`_newton`) with the iteration matrix factored by
+block elimination (:func:`_factor`: the damper-internal blocks eliminated, the Schur complement
+LU-factored by a plain compiled loop, no LAPACK call) and a Radau5-type convergence test. Starting
+guesses: an explicit step for the head (mechanical) states, the previous step's stage quadratic
+extrapolated for the block (damper-internal) states.
+
 The system is a compiled function ``sys_eval(t, z, args, dz, y)`` writing the state derivative
 ``dz`` and the output vector ``y``. Functions that take ``sys_eval`` as an argument are not
 cached on disk: numba cannot reliably pickle first-class function types, so they compile once
@@ -46,6 +52,12 @@ E3 = D - D / 3.0
 
 # Newton update norm (in units of the error tolerance) accepted when the iteration stalls
 STALL_ACCEPT = 0.05
+# estimated remaining Newton error (units of the error tolerance) at which the iteration stops
+# (Hairer's Radau5: min(0.03, sqrt(rtol))). Measured: 0.01 and 0.03 keep the rig force within the
+# former accuracy against the Radau reference; 0.01 also keeps the energy balance of the compliant
+# line (stiff accumulator port) at 2e-5 (0.03: 1e-3)
+NEWTON_KAPPA = 0.01
+NEWTON_MAXIT = 10
 
 STAT_STEPS = 0
 STAT_REJECTED = 1
@@ -68,8 +80,17 @@ def _wrms(vec, scale):
     return math.sqrt(s / n)
 
 
+@njit(cache=True)
+def _lagrange3(ta, tb, tc, x):
+    """Weights of the quadratic through nodes ``ta, tb, tc`` evaluated at ``x``."""
+    return ((x - tb) * (x - tc) / ((ta - tb) * (ta - tc)),
+            (x - ta) * (x - tc) / ((tb - ta) * (tb - tc)),
+            (x - ta) * (x - tb) / ((tc - ta) * (tc - tb)))
+
+
 @njit
 def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
+    """Dense forward-difference Jacobian (``f0 = f(t, z)``)."""
     n = z.shape[0]
     zp = z.copy()
     fp = np.empty(n)
@@ -85,49 +106,158 @@ def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
 
 
 @njit(cache=True)
-def _factor(mat, n_head, block_off, block_size, dinv, wmat):
-    """Factor the iteration matrix ``mat = I − d·h·J`` by block elimination; returns ``S⁻¹``.
+def _lu_inplace(a, piv):
+    """LU factorisation with partial pivoting of the square ``a`` in place (``piv``: row swaps).
 
-    The states are a head block (size ``n_head``: the vehicle's) followed by blocks that couple to
-    the head but not to each other (each damper's internal states). Eliminating the blocks
-    (Schur complement ``S = A − Σ B_k·D_k⁻¹·C_k``) costs ``Σ m_k³ + n_head³`` instead of ``n³``;
-    the couplings ``B_k`` are sparse (a damper force acts on few degrees of freedom), so zero
-    entries are skipped. ``dinv[k]`` receives ``D_k⁻¹`` and ``wmat[k]`` receives ``D_k⁻¹·C_k``.
-    With no blocks this is the plain inverse.
+    A plain loop rather than LAPACK: for the 34–66-state heads here the call and copy overhead of
+    ``np.linalg.inv`` cost more than the arithmetic. A zero pivot is left in place (the solve then
+    returns non-finite values, which Newton reports as a failure).
     """
-    s_mat = mat[:n_head, :n_head].copy()
-    for k in range(block_off.shape[0]):
-        o = block_off[k]
-        m = block_size[k]
-        if m == 0:
+    n = a.shape[0]
+    for k in range(n):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > big:
+                big = abs(a[i, k])
+                p = i
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                tmp = a[k, j]
+                a[k, j] = a[p, j]
+                a[p, j] = tmp
+        pivot = a[k, k]
+        if pivot == 0.0:
             continue
-        dk = np.linalg.inv(np.ascontiguousarray(mat[o:o + m, o:o + m]))
-        for a in range(m):
-            for b in range(m):
-                dinv[k, a, b] = dk[a, b]
-        for a in range(m):
-            for j in range(n_head):
-                acc = 0.0
-                for b in range(m):
-                    acc += dk[a, b] * mat[o + b, j]
-                wmat[k, a, j] = acc
-        for i in range(n_head):
-            for a in range(m):
-                bia = mat[i, o + a]
-                if bia != 0.0:
-                    for j in range(n_head):
-                        s_mat[i, j] -= bia * wmat[k, a, j]
-    return np.linalg.inv(s_mat)
+        for i in range(k + 1, n):
+            lik = a[i, k] / pivot
+            a[i, k] = lik
+            if lik != 0.0:
+                for j in range(k + 1, n):
+                    a[i, j] -= lik * a[k, j]
 
 
 @njit(cache=True)
-def _solve(mat, n_head, block_off, block_size, dinv, wmat, s_inv, r):
-    """Solve ``mat·x = r`` with the factors of :func:`_factor`."""
+def _lu_solve(a, piv, b):
+    """Solve in place ``A·x = b`` with the factors of :func:`_lu_inplace`."""
+    n = a.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(n):
+        acc = b[i]
+        for j in range(i):
+            acc -= a[i, j] * b[j]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= a[i, j] * b[j]
+        b[i] = acc / a[i, i]
+
+
+@njit(cache=True)
+def _small_inverse(m, out):
+    """Inverse of the small square ``m`` into ``out[:k, :k]`` (Gauss–Jordan, partial pivoting)."""
+    k = m.shape[0]
+    a = m.copy()
+    for i in range(k):
+        for j in range(k):
+            out[i, j] = 1.0 if i == j else 0.0
+    for c in range(k):
+        p = c
+        for i in range(c + 1, k):
+            if abs(a[i, c]) > abs(a[p, c]):
+                p = i
+        if p != c:
+            for j in range(k):
+                tmp = a[c, j]
+                a[c, j] = a[p, j]
+                a[p, j] = tmp
+                tmp = out[c, j]
+                out[c, j] = out[p, j]
+                out[p, j] = tmp
+        inv_p = 1.0 / a[c, c]
+        for j in range(k):
+            a[c, j] *= inv_p
+            out[c, j] *= inv_p
+        for i in range(k):
+            if i != c:
+                f = a[i, c]
+                if f != 0.0:
+                    for j in range(k):
+                        a[i, j] -= f * a[c, j]
+                        out[i, j] -= f * out[c, j]
+
+
+def new_factors(n, n_head, block_off, block_size):
+    """Work arrays of :func:`_factor` for ``n`` states with the given block structure."""
+    nb = block_off.shape[0]
+    mmax = max([1] + [int(m) for m in block_size])
+    nnz = max(1, n_head * int(np.sum(block_size)))
+    return (np.zeros((n_head, n_head)), np.zeros(n_head, dtype=np.int64),
+            np.zeros((nb, mmax, mmax)), np.zeros((nb, mmax, n_head)),
+            np.zeros(nb + 1, dtype=np.int64), np.zeros(nnz, dtype=np.int64),
+            np.zeros(nnz, dtype=np.int64), np.zeros(nnz))
+
+
+@njit(cache=True)
+def _factor(mat, n_head, block_off, block_size, lu, piv, dinv, wmat, bptr, brow, bcol, bval):
+    """Factor the iteration matrix ``mat = I − d·h·J`` by block elimination.
+
+    The states are a head block (size ``n_head``: the vehicle's) followed by blocks that couple to
+    the head but not to each other (each damper's internal states). Eliminating the blocks
+    (Schur complement ``S = A − Σ B_k·D_k⁻¹·C_k``) costs ``Σ m_k³ + n_head³`` instead of ``n³``.
+    Outputs: ``lu``, ``piv`` the LU factors of ``S``; ``dinv[k] = D_k⁻¹``, ``wmat[k] = D_k⁻¹·C_k``;
+    the non-zero entries of the couplings ``B_k`` (a damper force acts on few degrees of freedom)
+    in ``bptr`` (block k: entries ``bptr[k]:bptr[k+1]``), ``brow`` (head row), ``bcol`` (column
+    in the block), ``bval``. With no blocks this is the LU factorisation of ``mat``.
+    """
+    for i in range(n_head):
+        for j in range(n_head):
+            lu[i, j] = mat[i, j]
+    pos = 0
+    bptr[0] = 0
+    for k in range(block_off.shape[0]):
+        o = block_off[k]
+        m = block_size[k]
+        if m > 0:
+            _small_inverse(mat[o:o + m, o:o + m], dinv[k])
+            for a in range(m):
+                for j in range(n_head):
+                    acc = 0.0
+                    for b in range(m):
+                        acc += dinv[k, a, b] * mat[o + b, j]
+                    wmat[k, a, j] = acc
+            for i in range(n_head):
+                for a in range(m):
+                    bia = mat[i, o + a]
+                    if bia != 0.0:
+                        brow[pos] = i
+                        bcol[pos] = a
+                        bval[pos] = bia
+                        pos += 1
+                        for j in range(n_head):
+                            lu[i, j] -= bia * wmat[k, a, j]
+        bptr[k + 1] = pos
+    _lu_inplace(lu, piv)
+
+
+@njit(cache=True)
+def _solve(fac, r):
+    """Solve ``mat·x = r`` with the factors of :func:`_factor` (``fac`` as built there)."""
+    n_head, block_off, block_size, lu, piv, dinv, wmat, bptr, brow, bcol, bval = fac
     n = r.shape[0]
     x = np.empty(n)
-    rv = r[:n_head].copy()
+    for i in range(n_head):
+        x[i] = r[i]
     y = np.empty(dinv.shape[1])
-    for k in range(block_off.shape[0]):
+    nb = block_off.shape[0]
+    for k in range(nb):
         o = block_off[k]
         m = block_size[k]
         for a in range(m):
@@ -135,77 +265,154 @@ def _solve(mat, n_head, block_off, block_size, dinv, wmat, s_inv, r):
             for b in range(m):
                 acc += dinv[k, a, b] * r[o + b]
             y[a] = acc
-        for i in range(n_head):
-            for a in range(m):
-                bia = mat[i, o + a]
-                if bia != 0.0:
-                    rv[i] -= bia * y[a]
-    # a plain loop, not np.dot: BLAS gemv would multithread a head this small (66 states with
-    # the vehicle's track layer), which on a loaded machine made the whole run 4x slower
-    xv = np.zeros(n_head)
-    for i in range(n_head):
-        acc = 0.0
-        for j in range(n_head):
-            acc += s_inv[i, j] * rv[j]
-        xv[i] = acc
-    x[:n_head] = xv
-    for k in range(block_off.shape[0]):
+            x[o + a] = acc  # D_k⁻¹·r_k, completed below
+        for e in range(bptr[k], bptr[k + 1]):
+            x[brow[e]] -= bval[e] * y[bcol[e]]
+    _lu_solve(lu, piv, x[:n_head])
+    for k in range(nb):
         o = block_off[k]
         m = block_size[k]
         for a in range(m):
-            acc = 0.0
-            for b in range(m):
-                acc += dinv[k, a, b] * r[o + b]
+            acc = x[o + a]
             for j in range(n_head):
-                acc -= wmat[k, a, j] * xv[j]
+                acc -= wmat[k, a, j] * x[j]
             x[o + a] = acc
     return x
 
 
 @njit
-def _newton(sys_eval, t, zbase, hd, args, fac, atol, rtol, zguess, fout, yout, stats):
+def _refresh_blocks(sys_eval, t, z, args, f0, hd, atol, fac, mat, stats, ytmp):
+    """Refresh the blocks' own Jacobians ``D_k`` in ``mat`` and ``fac`` at the iterate ``z``.
+
+    The blocks do not couple to each other, so perturbing state ``a`` of every block at once gives
+    column ``a`` of all ``D_k`` from one evaluation (coloured finite differences: ``max m_k``
+    evaluations in all). ``D_k⁻¹`` and ``W_k = D_k⁻¹·C_k`` are recomputed; the Schur complement
+    is kept: a damper's share in it is of order ``h·(∂F/∂p)·(∂ṗ/∂v)/m``, small against the
+    identity, so the solve stays a good approximate inverse. ``f0 = f(t, z)``.
+    """
+    n_head, block_off, block_size, lu, piv, dinv, wmat, bptr, brow, bcol, bval = fac
+    n = z.shape[0]
+    nb = block_off.shape[0]
+    mmax = 0
+    for k in range(nb):
+        mmax = max(mmax, block_size[k])
+    zp = z.copy()
+    fp = np.empty(n)
+    step = np.empty(nb)
+    for a in range(mmax):
+        for k in range(nb):
+            if a < block_size[k]:
+                j = block_off[k] + a
+                step[k] = 1.5e-8 * max(abs(z[j]), atol[j])
+                zp[j] = z[j] + step[k]
+        sys_eval(t, zp, args, fp, ytmp)
+        stats[STAT_FEVALS] += 1
+        for k in range(nb):
+            if a < block_size[k]:
+                o = block_off[k]
+                j = o + a
+                zp[j] = z[j]
+                for b in range(block_size[k]):
+                    dfdz = (fp[o + b] - f0[o + b]) / step[k]
+                    mat[o + b, j] = (1.0 if a == b else 0.0) - hd * dfdz
+    for k in range(nb):
+        o = block_off[k]
+        m = block_size[k]
+        if m == 0:
+            continue
+        _small_inverse(mat[o:o + m, o:o + m], dinv[k])
+        for a in range(m):
+            for j in range(n_head):
+                acc = 0.0
+                for b in range(m):
+                    acc += dinv[k, a, b] * mat[o + b, j]
+                wmat[k, a, j] = acc
+
+
+@njit
+def _newton(sys_eval, t, zbase, hd, args, fac, mat, atol, rtol, zguess, fout, yout,
+            stats):
     """Solve ``z = zbase + hd·f(t, z)`` by simplified Newton; returns (ok, z, iterations).
 
-    ``fac`` holds the factored iteration matrix of the step (:func:`_factor`). The caller chooses
-    the starting guess ``zguess``: stiff damper-internal states should start from their previous
-    value, not from an explicit extrapolation, which for the very stiff line/accumulator pair
-    lands far outside the linear core of the square-root orifice laws, where a simplified Newton
-    converges only linearly. (Refreshing the Jacobian at the iterate, i.e. full Newton, was
-    measured on the vehicle with 8 PSRDs: half the Newton failures, but 2-3x the Jacobians and
-    no fewer steps, so slower overall.)
+    ``fac`` holds the factored iteration matrix ``mat`` of the step (:func:`_factor`). The caller
+    chooses the starting guess ``zguess`` (see :func:`integrate_blocks`). When an update contracts
+    poorly (ratio above 0.3), the blocks' own Jacobians are refreshed at the iterate, at most twice
+    per stage (:func:`_refresh_blocks`, which updates ``mat`` and ``fac``): the damper-internal
+    states are where the iteration matrix goes stale (valves opening, the accumulator leaving its
+    stop), and a refresh costs ``max m_k`` evaluations instead of a Jacobian, a factorisation and
+    a repeated step.
+
+    Convergence (Hairer & Wanner, *Solving ODEs II*, §IV.8, as in Radau5): with the contraction
+    rate ``θ`` (``‖Δ_k‖/‖Δ_{k−1}‖``; from the third iterate on the geometric mean of the last two
+    ratios, or the last ratio if that is larger) the remaining error is about
+    ``θ/(1 − θ)·‖Δ_k‖``; the iteration stops when that is below :data:`NEWTON_KAPPA` (in units of
+    the error tolerance), and gives up when the last ratio exceeds 0.9. An iteration that stalls
+    at under :data:`STALL_ACCEPT` (bouncing across a valve's opening) is accepted. (Giving up
+    early when ``θ`` cannot reach the tolerance within the iteration budget, as Radau5 does, was
+    measured: more failures, no gain.)
+
+    On success ``fout`` and ``yout`` are evaluated at the converged iterate. Measured on the
+    vehicle with 8 PSRDs and rejected: taking ``f`` from the stage relation ``(z − zbase)/hd``
+    instead (saves that evaluation, but moved the mean power by 0.16 % at rtol 1e-4, twice the
+    error of the evaluated ``f``, and needs a tighter Newton tolerance to recover it); refreshing
+    the Jacobian at the iterate, i.e. full Newton (half the Newton failures, but 2–3× the
+    Jacobians and no fewer steps).
     """
     n = zbase.shape[0]
-    mat, n_head, block_off, block_size, dinv, wmat, s_inv = fac
     z = zguess.copy()
     res = np.empty(n)
     scale = np.empty(n)
     for i in range(n):
         scale[i] = atol[i] + rtol * abs(zbase[i])
+    nb = fac[1].shape[0]
     prev = 1e300
-    for it in range(10):
+    theta_prev = 0.0
+    n_refresh = 0
+    for it in range(NEWTON_MAXIT):
         sys_eval(t, z, args, fout, yout)
         stats[STAT_FEVALS] += 1
         for i in range(n):
             res[i] = zbase[i] + hd * fout[i] - z[i]
-        delta = _solve(mat, n_head, block_off, block_size, dinv, wmat, s_inv, res)
+        delta = _solve(fac, res)
+        nrm = _wrms(delta, scale)
+        if nb > 0 and it > 0 and nrm > 0.3 * prev and nrm > 1e-3 and n_refresh < 2:
+            # poor contraction: the damper blocks have left the state of their Jacobians (a valve
+            # opened, the accumulator left its stop): refresh them at the iterate and redo
+            _refresh_blocks(sys_eval, t, z, args, fout, hd, atol, fac, mat, stats, yout)
+            n_refresh += 1
+            delta = _solve(fac, res)
+            nrm = _wrms(delta, scale)
+            prev = 1e300
+            theta_prev = 0.0
         for i in range(n):
             z[i] += delta[i]
-        nrm = _wrms(delta, scale)
-        if nrm <= 1e-3 or (it > 0 and nrm / prev < 0.5 and nrm <= 1e-2):
-            sys_eval(t, z, args, fout, yout)
-            stats[STAT_FEVALS] += 1
-            return True, z, it + 1
-        if it > 0 and nrm > 0.9 * prev:
-            if nrm <= STALL_ACCEPT:
+        if not nrm < 1e300:  # non-finite update (singular matrix, overflow)
+            return False, z, it + 1
+        done = nrm <= 1e-3
+        if it > 0 and not done and prev < 1e300:
+            theta_raw = nrm / prev
+            # the first ratio may come from a far-off starting guess (nonlinear phase): a second
+            # iterate is accepted only with a small update as well, and from the third on the
+            # rate is the geometric mean of the last two ratios (Radau5) unless the last ratio is
+            # worse (a spuriously small first ratio must not hide a stalling iteration)
+            theta = theta_raw if it == 1 else max(theta_raw, math.sqrt(theta_raw * theta_prev))
+            theta_prev = theta_raw
+            if theta < 1.0 and theta / (1.0 - theta) * nrm <= NEWTON_KAPPA and (
+                    it > 1 or nrm <= 1e-2):
+                done = True
+            elif theta_raw > 0.9:
+                if nrm > STALL_ACCEPT:
+                    return False, z, it + 1
                 # stalled at a fraction of the tolerance: Newton is bouncing across a kink of
                 # the right-hand side (a check valve at its opening); the stage is accurate to
                 # a few per cent of the local error tolerance
-                sys_eval(t, z, args, fout, yout)
-                stats[STAT_FEVALS] += 1
-                return True, z, it + 1
-            return False, z, it + 1
+                done = True
+        if done:
+            sys_eval(t, z, args, fout, yout)
+            stats[STAT_FEVALS] += 1
+            return True, z, it + 1
         prev = nrm
-    return False, z, 10
+    return False, z, NEWTON_MAXIT
 
 
 @njit
@@ -300,18 +507,32 @@ def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_l
     h_factored = -1.0
     nb = block_off.shape[0]
     # with a block structure the head holds the smooth mechanical states, which get an explicit
-    # predictor as Newton's starting guess; block states (and a system without blocks, e.g. the
-    # damper on the rig) start from their previous value (see _newton)
+    # predictor as Newton's starting guess, and the block states the extrapolated quadratic of
+    # the previous step; a system without blocks (the damper on the rig) starts from the previous
+    # value (an explicit step of its stiff states would land far off their slow manifold)
     n_predict = n_head if nb > 0 else 0
     mmax = 1
+    nnz = 1
     for k in range(nb):
         mmax = max(mmax, block_size[k])
+        nnz += n_head * block_size[k]
     mat = np.eye(n)
+    lu = np.eye(n_head)
+    piv = np.zeros(n_head, dtype=np.int64)
     dinv = np.zeros((nb, mmax, mmax))
     wmat = np.zeros((nb, mmax, n_head))
-    s_inv = np.eye(n_head)
+    bptr = np.zeros(nb + 1, dtype=np.int64)
+    brow = np.zeros(nnz, dtype=np.int64)
+    bcol = np.zeros(nnz, dtype=np.int64)
+    bval = np.zeros(nnz)
+    fac = (n_head, block_off, block_size, lu, piv, dinv, wmat, bptr, brow, bcol, bval)
     est = np.empty(n)
     sc = np.empty(n)
+    # the previous accepted step (start state, middle stage, size) for the block states' predictor
+    z_prev = z.copy()
+    z2_prev = z.copy()
+    h_prev = 1.0
+    have_prev = False
     k_next = 1  # next output index to fill
     while k_next < n_out:
         if stats[STAT_STEPS] + stats[STAT_REJECTED] + stats[STAT_NEWTON_FAILURES] > max_steps:
@@ -335,18 +556,25 @@ def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_l
                 h_factored = -1.0
             if h_step != h_factored:
                 mat = eye - (D * h_step) * jac
-                s_inv = _factor(mat, n_head, block_off, block_size, dinv, wmat)
+                _factor(mat, n_head, block_off, block_size, lu, piv, dinv, wmat, bptr, brow,
+                        bcol, bval)
                 h_factored = h_step
-        fac = (mat, n_head, block_off, block_size, dinv, wmat, s_inv)
         # stage 2 (trapezoid): z2 = z + d h (f1 + f2)
         zb = z + (D * h_step) * f1
-        # starting guesses: explicit extrapolation for the head (smooth mechanical) states, the
-        # previous value for the block (damper-internal) states, see _newton
+        # starting guesses: explicit extrapolation for the head (smooth mechanical) states; for
+        # the block (damper-internal) states the quadratic through the previous step's stages
+        # extrapolated (they sit on a slow manifold, where an explicit step from f would land
+        # far off), or their previous value after a failure or at the start
         g2 = z.copy()
         for i in range(n_predict):
             g2[i] = z[i] + (GAMMA * h_step) * f1[i]
-        ok2, z2, it2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, fac, atol,
-                               rtol, g2, f2, y2, stats)
+        if have_prev and nb > 0:
+            l0, lg, l1 = _lagrange3(-h_prev / h_step, (GAMMA - 1.0) * h_prev / h_step, 0.0,
+                                    GAMMA)
+            for i in range(n_predict, n):
+                g2[i] = l0 * z_prev[i] + lg * z2_prev[i] + l1 * z[i]
+        ok2, z2, it2 = _newton(sys_eval, t + GAMMA * h_step, zb, D * h_step, args, fac, mat,
+                               atol, rtol, g2, f2, y2, stats)
         ok3 = False
         z3 = z2
         it3 = 0
@@ -356,10 +584,15 @@ def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_l
             g3 = z2.copy()
             for i in range(n_predict):
                 g3[i] = z2[i] + (1.0 - GAMMA) * h_step * f2[i]
-            ok3, z3, it3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, fac, atol,
-                                   rtol, g3, f3, y3, stats)
+            if have_prev and nb > 0:
+                l0, lg, l1 = _lagrange3(-h_prev / h_step, 0.0, GAMMA, 1.0)
+                for i in range(n_predict, n):
+                    g3[i] = l0 * z_prev[i] + lg * z[i] + l1 * z2[i]
+            ok3, z3, it3 = _newton(sys_eval, t + h_step, zb3, D * h_step, args, fac, mat,
+                                   atol, rtol, g3, f3, y3, stats)
         if not (ok2 and ok3):
             stats[STAT_NEWTON_FAILURES] += 1
+            have_prev = False
             if not jac_current:
                 have_jac = False
                 continue
@@ -371,7 +604,7 @@ def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_l
         if substeps == 0 and n > 0:
             for i in range(n):
                 est[i] = h_step * (E1 * f1[i] + E2 * f2[i] + E3 * f3[i])
-            est_f = _solve(mat, n_head, block_off, block_size, dinv, wmat, s_inv, est)
+            est_f = _solve(fac, est)
             for i in range(n):
                 sc[i] = atol[i] + rtol * max(abs(z[i]), abs(z3[i]))
             err = _wrms(est_f, sc)
@@ -418,15 +651,19 @@ def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_l
                 Z[k_next] = zk
                 k_next += 1
         t = t_new
+        z_prev = z
+        z2_prev = z2
+        h_prev = h_step
+        have_prev = True
         z = z3
         f1[:] = f3
         y1[:] = y3
         stats[STAT_STEPS] += 1
         jac_current = False
         if substeps == 0:
-            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
+            grow = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
             # keep the step (and the factored iteration matrix) when growth would be small
-            h = h_step if 1.0 <= fac <= 1.5 else h_step * fac
+            h = h_step if 1.0 <= grow <= 1.5 else h_step * grow
         elif t >= t_out[k_next] - 1e-12 * max(1.0, abs(t_out[k_next])):
             Z[k_next] = z
             Y[k_next] = y1

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from railregen.solver.integrators import _factor, _solve
+from railregen.solver.integrators import _factor, _solve, new_factors
 
 
 def _block_matrix(rng, n_head, sizes, hd):
@@ -28,10 +28,9 @@ def test_block_solve_equals_dense_solve(sizes):
     off = np.array(n_head + np.concatenate([[0], np.cumsum(sizes)[:-1]]) if sizes else [],
                    dtype=np.int64)
     size = np.array(sizes, dtype=np.int64)
-    mmax = max([1, *sizes])
-    dinv = np.zeros((len(sizes), mmax, mmax))
-    wmat = np.zeros((len(sizes), mmax, n_head))
-    s_inv = _factor(mat, n_head, off, size, dinv, wmat)
+    work = new_factors(mat.shape[0], n_head, off, size)
+    _factor(mat, n_head, off, size, *work)
+    fac = (n_head, off, size, *work)
     r = rng.normal(size=mat.shape[0])
-    x = _solve(mat, n_head, off, size, dinv, wmat, s_inv, r)
+    x = _solve(fac, r)
     np.testing.assert_allclose(x, np.linalg.solve(mat, r), rtol=1e-9, atol=1e-12)
