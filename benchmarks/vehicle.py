@@ -4,7 +4,8 @@ Cases: linear primary and secondary dampers (34 states); PSRDs, then HERDs, in t
 positions (58 states: 3 per damper with the quasi-steady line node); linear primary dampers with
 the HERD secondary damper (no accumulator, 4 states each). Baseline, measured in the same run:
 scipy ``solve_ivp`` (Radau) on the same compiled right-hand side and the same structured
-Jacobian, same rtol and atol, started from the fast solution's state in mid-run (so both
+Jacobian (and, for the non-stiff linear case, scipy RK45: the same Dormand–Prince pair as
+our explicit path), same rtol and atol, started from the fast solution's state in mid-run (so both
 integrate the same stretch of random track); energies are not integrated by the reference, which
 only makes it cheaper. The reference covers a shorter window than the fast run (Radau with a
 Python-level right-hand side is slow); real-time factors are per simulated second, so the ratio
@@ -36,8 +37,11 @@ def fast(primary: str, length: float, rtol: float, secondary: str = "linear-seco
     return sc, sysd, t_out, Z, stats, t_out[-1] / wall
 
 
-def reference(sc, sysd, t_out, Z, window: float):
-    """Radau from the fast solution's state at the middle of the run, over ``window`` seconds."""
+def reference(sc, sysd, t_out, Z, window: float, method: str = "Radau"):
+    """scipy ``solve_ivp`` from the fast solution's state at the middle of the run, over
+    ``window`` seconds: ``"Radau"`` (given our structured Jacobian), or ``"RK45"`` — the same
+    Dormand–Prince 5(4) pair as our explicit path, so the ratio measures the implementation
+    alone."""
     k0 = t_out.size // 2
     t0 = t_out[k0]
     nd = len(sysd["configs"])
@@ -63,8 +67,9 @@ def reference(sc, sysd, t_out, Z, window: float):
     rhs(t0, Z[k0])
     jacobian(t0, Z[k0])
     start = time.perf_counter()
-    sol = solve_ivp(rhs, (t0, t0 + window), Z[k0], method="Radau", jac=jacobian,
-                    rtol=sc.solver.rtol, atol=atol, max_step=sc.solver.max_step)
+    extra = {"jac": jacobian} if method == "Radau" else {}
+    sol = solve_ivp(rhs, (t0, t0 + window), Z[k0], method=method, rtol=sc.solver.rtol,
+                    atol=atol, max_step=sc.solver.max_step, **extra)
     wall = time.perf_counter() - start
     if not sol.success:
         raise RuntimeError(sol.message)
@@ -85,6 +90,11 @@ def main():
                   f"{st[3]} Jacobians over {t_out[-1]:.2f} s); scipy Radau, same RHS and "
                   f"Jacobian, {window:g} s window: {ref:.3g} ({ref_steps / window:.0f} steps/s) "
                   f"-> {rtf / ref:.1f}x", flush=True)
+            if primary == "linear" and secondary == "linear-secondary":
+                ref, ref_steps = reference(sc, sysd, t_out, Z, window, "RK45")
+                print(f"    scipy RK45 (the same Dormand-Prince pair), {window:g} s window: "
+                      f"{ref:.3g} ({ref_steps / window:.0f} steps/s) -> {rtf / ref:.1f}x",
+                      flush=True)
 
 
 if __name__ == "__main__":
