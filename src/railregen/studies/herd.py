@@ -70,7 +70,7 @@ class HerdSize:
     td_track_speed_kmh: float = 350.0
     td_loads: tuple[str, ...] = LOADS
     td_load: str = "tare"
-    length_m: float = 600.0
+    length_m: float = 1000.0
     run_in_m: float = 100.0
     master_seed: int = 2
 
@@ -85,7 +85,8 @@ SIZES = {
                       td_loads=(), length_m=60.0, run_in_m=20.0),
 }
 """``full``: fast path 6 speeds × 9 tracks × 4 loads (216 points), time domain 17 runs of
-600 m (7–17 s simulated each, within 30 minutes on 2 cores: docs/studies.md). ``quick``: fast
+1000 m (10–26 s simulated each; 15 minutes with one worker on a loaded 2-core machine:
+docs/studies.md). ``quick``: fast
 path 6 × 9 × 2, time domain 6 runs of 200 m. ``smoke`` (CI): fast
 path 2 × 2 × 1, time domain 2 runs of 60 m."""
 
