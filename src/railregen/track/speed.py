@@ -169,3 +169,108 @@ class SpeedProfile:
     def breakpoints(self):
         """Segment start times [s], distances [m], speeds [m/s] and accelerations [m/s²]."""
         return self._t0.copy(), self._s0.copy(), self._v0.copy(), self._a.copy()
+
+
+# -- named profiles and files ------------------------------------------------------------------
+
+SEED002_FIG11 = ((0.0, 300.0 / 3.6), (2000.0, 350.0 / 3.6))
+"""Seed 002 Fig. 11 speed profile, 300 → 350 km/h (the seed shows no distance; 2 km of constant
+acceleration assumed, ≈ 0.43 m/s²), then 350 km/h."""
+
+SPEED_PROFILE_NAMES = ("seed002", "seed002-300-350")
+"""Named speed profiles: ``seed002`` (§3.3, Fig. 8a: 25 → 350 km/h over 5 km) and
+``seed002-300-350`` (Fig. 11: 300 → 350 km/h, :data:`SEED002_FIG11`)."""
+
+_SPEED_UNITS = {"m/s": 1.0, "km/h": 1.0 / 3.6}
+_DISTANCE_UNITS = {"m": 1.0, "km": 1000.0}
+
+
+def _column_unit(title, units, what):
+    name, _, unit = title.strip().partition("[")
+    unit = unit.rstrip("] ").strip()
+    if not unit:
+        raise RailregenInputError(
+            f"speed profile column {title.strip()!r}: no unit; allowed: {what} "
+            f"[{', '.join(units)}], e.g. '{what} [{next(iter(units))}]'")
+    if unit not in units:
+        raise RailregenInputError(
+            f"speed profile column {title.strip()!r}: unit {unit!r} is not allowed; allowed: "
+            f"{', '.join(units)}")
+    return name.strip(), units[unit]
+
+
+def read_speed_profile_csv(path):
+    """Speed profile from a CSV table of travelled distance and speed.
+
+    Two columns with their units in the title, e.g. ``distance [m], speed [km/h]`` (distance in
+    m or km, speed in m/s or km/h); ``#`` starts a comment line. Constant acceleration between
+    the rows (:meth:`SpeedProfile.from_table`), the distance starts at 0 and increases.
+    """
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        lines = [ln for ln in path.read_text().splitlines()
+                 if ln.strip() and not ln.lstrip().startswith("#")]
+    except OSError as exc:
+        raise RailregenInputError(f"speed profile {str(path)!r}: cannot read ({exc})") from None
+    if len(lines) < 3:
+        raise RailregenInputError(
+            f"speed profile {str(path)!r}: {max(len(lines) - 1, 0)} data rows; allowed: a "
+            f"header 'distance [m], speed [km/h]' and at least 2 rows")
+    head = lines[0].split(",")
+    if len(head) != 2:
+        raise RailregenInputError(
+            f"speed profile {str(path)!r}: {len(head)} columns; allowed: 2 (distance, speed)")
+    dname, dscale = _column_unit(head[0], _DISTANCE_UNITS, "distance")
+    sname, sscale = _column_unit(head[1], _SPEED_UNITS, "speed")
+    if dname.lower() != "distance" or sname.lower() != "speed":
+        raise RailregenInputError(
+            f"speed profile {str(path)!r}: columns {dname!r}, {sname!r}; allowed: distance, "
+            f"speed (in this order)")
+    rows = []
+    for k, ln in enumerate(lines[1:], start=2):
+        try:
+            a, b = (float(x) for x in ln.split(","))
+        except ValueError:
+            raise RailregenInputError(
+                f"speed profile {str(path)!r} line {k}: {ln.strip()!r} is not two numbers"
+            ) from None
+        rows.append((a * dscale, b * sscale))
+    d, v = np.array(rows).T
+    return SpeedProfile.from_table(d, v)
+
+
+def load_speed_profile(value):
+    """A :class:`SpeedProfile` from a profile name (:data:`SPEED_PROFILE_NAMES`), the path of a
+    CSV table (:func:`read_speed_profile_csv`) or a mapping of
+    :data:`railregen.track.config.SpeedProfileConfig` fields (``kind: constant | ramp | table |
+    seed002``)."""
+    from pathlib import Path
+
+    if isinstance(value, SpeedProfile):
+        return value
+    if isinstance(value, dict):
+        from pydantic import TypeAdapter, ValidationError
+
+        from railregen.track.config import SpeedProfileConfig
+
+        try:
+            return TypeAdapter(SpeedProfileConfig).validate_python(value).build()
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            field = ".".join(str(p) for p in ("speed_profile", *err["loc"]))
+            raise RailregenInputError(
+                f"{field} = {err.get('input')!r}: {err['msg'].removeprefix('Value error, ')}"
+            ) from None
+    if value == "seed002":
+        return SpeedProfile.seed002()
+    if value == "seed002-300-350":
+        (d0, v0), (d1, v1) = SEED002_FIG11
+        return SpeedProfile.from_table([d0, d1], [v0, v1])
+    if isinstance(value, str | Path) and Path(value).suffix.lower() == ".csv":
+        return read_speed_profile_csv(value)
+    raise RailregenInputError(
+        f"speed_profile = {value!r}: unknown (allowed: {', '.join(SPEED_PROFILE_NAMES)}, a "
+        f".csv file 'distance [m], speed [km/h]', or a mapping with kind constant, ramp, "
+        f"table or seed002)")
