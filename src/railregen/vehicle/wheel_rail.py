@@ -1,0 +1,690 @@
+"""Wheel–rail contact force element of one wheelset for the 3-D vehicle (issue #5).
+
+Given the wheelset's motion relative to the track-following frame and the rails' irregularity,
+:func:`wheelset_contact` (compiled) returns the total force and moment the two rails exert on
+the wheelset and, per contact point, the normal force, creepages, creep forces, contact angle,
+contact ellipse and Tγ. :func:`wheel_rail_args` builds, once, everything it needs. The model,
+its derivation and its validation are in ``docs/wheel_rail.md``; the equations are summarised
+here.
+
+Frame (as :mod:`railregen.vehicle.vertical`): x forward, **y to the left**, z up; roll φ
+positive left side up, yaw ψ positive nose left. σ = +1 for the left wheel, −1 for the right.
+
+Geometry (per wheel, referred to its own rail). The contact search of
+:mod:`railregen.contact.geometry` (minimum vertical distance, 2-D) is run for ONE wheel against
+its rail, with the axle centre at the height ``h_c`` of the centred, rigidly touching wheelset,
+on a grid of the wheel's lateral displacement towards its rail ``u`` and of its roll φ_s
+(positive lifting it, :data:`ROLL_NODES`). The wheel profile is split into **branches** at the
+humps between the contact points of the rigid wheelset's jumps onto the flange
+(:func:`branch_splits`); the first is the **tread**, the others make the **flange** point. Per
+branch, roll node and grid row the table holds the smallest vertical distance ``g`` on that part
+of the wheel (continuous in u), its slope ``dg/du = −tan γ`` (envelope theorem), the contact
+point (lateral arm from the axle centre, height z_c below it, rolling radius, contact angle γ,
+wheel coordinate) and the Hertz data of its curvatures. The left wheel uses the same table (the
+profiles are mirror images).
+
+Normal contact (elastic; Iwnicki (ed.), *Handbook of Railway Vehicle Dynamics*, ch. "Wheel–rail
+contact", the penetration of the rigid-contact tables). With the wheelset at height z, roll φ,
+the wheel's lateral position relative to its rail ``u_L = y − y_rail,L``,
+``u_R = −(y − y_rail,R)``, its roll ``φ_L = φ``, ``φ_R = −φ`` and the rail's vertical
+displacement ``z_r``, each of the two roll nodes φ_j around φ_s gives the gap with the rest of
+the roll, ε = φ_s − φ_j, as a translation of the contact region, and the two are blended
+linearly in φ_s::
+
+    gap_j = g_j(u + arm·(cos ε − 1) − z_c·sin ε) + arm·sin ε + z_c·(cos ε − 1)
+    δ = −(gap + z − z_r)·cos γ  (approach along the normal),   N = (δ/G)^{3/2}, 0 if δ ≤ 0
+
+(to first order the translation is the lever ``arm + tan γ·z_c`` of
+:func:`railregen.contact.geometry.wheel_contacts`; Hertz, reference.md §3b, G from the tabulated
+curvatures or the given ``contact_constant``). ``g`` is interpolated by a cubic Hermite in u
+with its exact slopes, the other columns linearly.
+
+Kinematics (rigid wheelset, Garg & Dukkipati, *Dynamics of Railway Vehicle Systems* ch. 4; the
+slip velocity of the wheel's material point at the contact relative to the rail, over V). With
+Ω = V/r₀ + spin_dev (r₀: centred rolling radius), κ_c = κ·cos(cant), contact point at
+(y_c, z_c) from the wheelset centre, rail rates ẏ_r, ż_r::
+
+    v_x = V − V·κ_c·(y + y_c) − ψ̇·y_c − Ω·r·cos ψ
+    v_y = ẏ − φ̇·z_c − Ω·r·sin ψ − ẏ_r,        v_z = ż + φ̇·y_c − ż_r
+    ξ_x = v_x/V,   ξ_y = (v_y·cos γ + σ·v_z·sin γ)/V
+    φ_spin = [(V·κ_c + ψ̇)·cos γ − σ·Ω·sin(γ − σ·φ_rel)]/V
+
+Contact frame: e_x forward, e_t = (0, cos γ, σ sin γ), e_n = (0, −σ sin γ, cos γ) (into the
+wheel). Creep forces on the wheel by :func:`railregen.contact.creep.creep_forces_nb`; force
+``N·e_n + F_x·e_x + F_y·e_t`` at the contact point, moment ``p × F + M_z·e_n`` about the
+wheelset centre. Tγ = |F_x ξ_x| + |F_y ξ_y| (+ |M_z φ|), as :func:`railregen.contact.wear.
+wear_number`.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from numba import njit
+
+from railregen.contact import geometry as geo
+from railregen.contact._checks import check_choice, check_range
+from railregen.contact.creep import LAW_CODES, LAWS, MAX_MESH, creep_forces_nb
+from railregen.contact.fastsim import DEFAULT_MESH, PRESSURES
+from railregen.contact.hertz import MAX_CURVATURE_RATIO, hertz_contact
+from railregen.contact.kalker import MAX_AXIS_RATIO, MIN_AXIS_RATIO
+from railregen.contact.profiles import standard_profile
+from railregen.errors import RailregenInputError
+
+CONTACT_OUTPUTS = ("normal_force", "creepage_long", "creepage_lat", "creepage_spin",
+                   "creep_force_long", "creep_force_lat", "spin_moment", "contact_angle",
+                   "rolling_radius", "semi_axis_a", "semi_axis_b", "t_gamma", "t_gamma_spin",
+                   "contact_y")
+"""Per-contact outputs (rows of ``out``); units in :data:`OUTPUT_UNITS`."""
+N_CONTACT_OUT = len(CONTACT_OUTPUTS)
+N_POINTS = 4
+"""Contact points per wheelset, in this order: left tread, right tread, left flange, right
+flange."""
+POINT_NAMES = ("left_tread", "right_tread", "left_flange", "right_flange")
+OUTPUT_UNITS = {"normal_force": "N", "creepage_long": "1", "creepage_lat": "1",
+                "creepage_spin": "1/m", "creep_force_long": "N", "creep_force_lat": "N",
+                "spin_moment": "N m", "contact_angle": "rad", "rolling_radius": "m",
+                "semi_axis_a": "m", "semi_axis_b": "m", "t_gamma": "N", "t_gamma_spin": "N",
+                "contact_y": "m"}
+FORCE_NAMES = ("F_x", "F_y", "F_z", "M_x", "M_y", "M_z")
+
+(O_N, O_XI_X, O_XI_Y, O_SPIN, O_FX, O_FY, O_MZ, O_ANGLE, O_RADIUS, O_A, O_B, O_TG, O_TGS,
+ O_Y) = range(N_CONTACT_OUT)
+
+# table columns, tab[roll node, branch, column, row]; branch 0 tread, then the flange
+(C_GAP, C_SLOPE, C_ARM, C_ZREL, C_RADIUS, C_ANGLE, C_G, C_A1, C_B1, C_YWHEEL,
+ C_VALID) = range(11)
+N_COLS = 11
+NO_CONTACT_GAP = 1.0
+"""Gap stored where a branch has no point on the rail [m] (never active)."""
+CLEAR_GAP = 2e-3
+"""Gap at one roll node beyond which a branch is not evaluated at the other [m]: neighbouring
+nodes (0.5 mrad apart) differ by less than |lever|·0.5 mrad < 1 mm."""
+
+# scalar parameters, par[...]
+(P_U0, P_DU, P_R0, P_MU, P_GS, P_NU, P_KA, P_KS, P_VMIN, P_HALF_SPAN, P_PHI0,
+ P_DPHI) = range(12)
+N_PAR = 12
+MIN_SPEED = 0.5
+"""Speed below which the creepages are divided by this value instead of V [m/s]."""
+
+
+# --- table (Python side) ----------------------------------------------------------------------
+
+MIN_HUMP = 10e-6
+"""Least rise of the vertical distance between the two points of a contact jump for them to
+be separate contact branches [m]; below it the profiles are conformal there (S1002's flange
+root on the 60E1 gauge corner: 10⁻¹² m) and the contact slides across in one branch."""
+
+
+def _hump(pair, jump):
+    """``(s, height)`` of the highest local maximum of the vertical distance between the two
+    contact points of a jump of the right wheel (rigid roll at the jump)."""
+    lo, hi = sorted((jump["s_before"], jump["s_after"]))
+    phi = geo.solve_wheelset(pair, jump["y_w"]).roll
+    yt, zt = geo._rolled(pair, jump["y_w"], phi, pair.s, pair.zw)
+    idx = np.nonzero((pair.s > lo) & (pair.s < hi))[0]
+    d = zt[idx] - geo._rail_z(pair, yt[idx])
+    peaks = np.nonzero((d[1:-1] >= d[:-2]) & (d[1:-1] >= d[2:]))[0] + 1
+    if peaks.size == 0:
+        return float(pair.s[idx[0]]), 0.0
+    k = peaks[np.argmax(d[peaks])]
+    return float(pair.s[idx[k]]), float(d[k] - min(d[0], d[-1]))
+
+
+def branch_splits(pair, table=None):
+    """Wheel coordinates that split the wheel profile into contact branches [m], descending.
+
+    One split per contact-point jump of the rigid wheelset onto the flange side
+    (:func:`railregen.contact.geometry.contact_jumps` with the angle after the jump at least
+    ``geometry.FLANGE_ANGLE``) whose hump is at least :data:`MIN_HUMP`: the hump of the
+    vertical distance between the two points at the jump. The first branch (s above the first
+    split) is the tread, the others the flange (S1002 on 60E1 1:40: one split, at −25.1 mm,
+    hump 42 µm; the flank jump at 6.28 mm is conformal, hump 10⁻¹² m). Without such a jump,
+    one split where the wheel slope first reaches ``FLANGE_ANGLE``.
+    """
+    if table is None:
+        table = geo.contact_table(pair, 0.012, 1e-4)
+    splits = []
+    for j in geo.contact_jumps(pair, table, "right"):
+        if j["y_w"] > 0 and j["angle_after"] >= geo.FLANGE_ANGLE:
+            s_hump, height = _hump(pair, j)
+            if height >= MIN_HUMP:
+                splits.append(s_hump)
+    if not splits:
+        slope = np.arctan(-pair.dzw)     # positive on the flange side (s < 0) of the wheel
+        idx = np.nonzero((pair.s < 0) & (slope >= geo.FLANGE_ANGLE))[0]
+        if idx.size == 0:
+            raise RailregenInputError(
+                f"wheel profile {pair.wheel.name!r}: no flange found (no slope above "
+                f"{math.degrees(geo.FLANGE_ANGLE):g} deg on the flange side)")
+        splits = [float(pair.s[idx[-1]])]
+    return sorted(splits, reverse=True)
+
+
+def _branch_points(pair, u, phi, s_lo, s_hi):
+    """Lowest point of the vertical distance on the wheel part s_lo < s < s_hi, per row.
+
+    The wheel (axle centre at height 0) is shifted by each ``u`` towards its rail and rolled
+    by ``phi`` (positive lifting it), as :func:`railregen.contact.geometry.wheel_contacts`.
+
+    Returns
+    -------
+    list
+        Per row ``(WheelContact, interior)``, or ``None`` where that part does not face the
+        rail; ``interior`` is False where the lowest point is the part's end.
+    """
+    ns = pair.s.size
+    yt, zt = geo._rolled(pair, u[:, None], phi, pair.s[None, :], pair.zw[None, :])
+    zt = np.broadcast_to(zt, yt.shape)
+    yr = yt - pair.rail_offset
+    ok = ((yr > pair.rail.y[0]) & (yr < pair.rail.y[-1])
+          & (pair.s > s_lo)[None, :] & (pair.s < s_hi)[None, :])
+    d = np.full(yt.shape, np.inf)
+    d[ok] = zt[ok] - geo._rail_z(pair, yt[ok])
+    k = np.argmin(d, axis=1)
+    rows = np.arange(u.size)
+    km, kp = np.clip(k - 1, 0, ns - 1), np.clip(k + 1, 0, ns - 1)
+    has = ok.sum(axis=1) >= 3
+    interior = has & (k > 0) & (k < ns - 1) & ok[rows, km] & ok[rows, kp]
+    s = pair.s[k].astype(float)
+    if np.any(interior):
+        s_ref, good = geo._refine(pair, u[interior], phi, pair.s[km[interior]],
+                                  pair.s[kp[interior]])
+        s[interior] = np.where(good, s_ref, s[interior])
+    ytr, ztr = geo._rolled(pair, u, phi, s, pair.wheel.spline(s))
+    ztr = np.broadcast_to(ztr, ytr.shape)
+    zrail = geo._rail_z(pair, ytr)
+    lever = (ytr - u) + geo._rail_z(pair, ytr, 1) * ztr
+    out = []
+    for i in range(u.size):
+        if not has[i]:
+            out.append(None)
+            continue
+        c = geo.WheelContact(float(ztr[i] - zrail[i]), float(s[i]), float(ytr[i]),
+                             float(zrail[i]), float(ytr[i] - pair.rail_offset), float(lever[i]))
+        out.append((c, bool(interior[i])))
+    return out
+
+
+ROLL_NODES = np.round(np.arange(-24, 25) * 0.5e-3, 12)
+"""Roll angles of each wheel (positive lifting it) at which the branch tables are built [rad]."""
+
+
+def branch_table(pair, u_max, step, splits, young_modulus, poisson_ratio, rolls=ROLL_NODES):
+    """Per-branch contact tables of one wheel against its rail (module docstring).
+
+    Parameters
+    ----------
+    pair : railregen.contact.geometry.ContactPair
+    u_max, step : float
+        Grid −u_max … u_max of the wheel's lateral displacement towards its rail, spacing [m].
+    splits : sequence of float
+        Wheel coordinates separating the branches, descending (:func:`branch_splits`) [m].
+    young_modulus, poisson_ratio : float
+        Of wheel and rail (same steel) [Pa], [-].
+    rolls : numpy.ndarray
+        Uniform grid of the wheel's roll angle (positive lifting it), containing 0 [rad].
+
+    Returns
+    -------
+    tab : numpy.ndarray
+        ``(len(rolls), len(splits) + 1, N_COLS, n)``: per roll and branch (tread first) the
+        columns ``C_*``; gaps relative to the centred rigid contact (tread gap 0 at u = 0,
+        zero roll).
+    u : numpy.ndarray
+        The grid [m].
+    """
+    n = int(math.floor(u_max / step + 1e-9))
+    u = np.arange(-n, n + 1) * step
+    edges = [np.inf, *splits, -np.inf]
+    limits = [(edges[k + 1], edges[k]) for k in range(len(edges) - 1)]
+    tab = np.zeros((len(rolls), len(limits), N_COLS, u.size))
+    h_c = -_branch_points(pair, np.zeros(1), 0.0, *limits[0])[0][0].gap
+    for j, phi in enumerate(rolls):
+        for k, (lo, hi) in enumerate(limits):
+            tb = tab[j, k]
+            for i, res in enumerate(_branch_points(pair, u, float(phi), lo, hi)):
+                if res is None:
+                    tb[C_GAP, i] = NO_CONTACT_GAP
+                    tb[C_VALID, i] = -1.0
+                    tb[C_RADIUS, i] = pair.setup.nominal_radius
+                    tb[C_ZREL, i] = -pair.setup.nominal_radius
+                    tb[C_A1, i] = tb[C_B1, i] = 1e-4
+                    tb[C_G, i] = 1e-7
+                    continue
+                c, interior = res
+                q = geo.point_quantities(pair, c, float(phi))
+                tb[C_GAP, i] = c.gap + h_c
+                tb[C_SLOPE, i] = -math.tan(q["contact_angle"])
+                tb[C_ARM, i] = c.y_track - u[i]
+                tb[C_ZREL, i] = c.z_track + c.gap   # wheel point height rel. to the axle
+                tb[C_RADIUS, i] = q["rolling_radius"]
+                tb[C_ANGLE, i] = q["contact_angle"]
+                tb[C_YWHEEL, i] = c.s
+                tb[C_VALID, i] = 1.0 if interior else 0.0
+                big_a = 0.5 * q["wheel_curvature_rolling"]
+                big_b = 0.5 * (q["wheel_curvature_lateral"] + q["rail_curvature_lateral"])
+                tb[C_A1, i] = big_a          # curvature sums for now, Hertz below
+                tb[C_B1, i] = min(max(big_b, big_a / (0.5 * MAX_CURVATURE_RATIO)),
+                                  0.5 * MAX_CURVATURE_RATIO * big_a)
+            sel = tb[C_VALID] > -0.5
+            if np.any(sel):
+                hz = hertz_contact(tb[C_A1, sel], tb[C_B1, sel], 1.0, young_modulus,
+                                   poisson_ratio)
+                tb[C_G, sel] = hz.contact_constant
+                tb[C_A1, sel] = hz.a
+                tb[C_B1, sel] = hz.b
+            _fill_boundary_rows(tb)
+    return tab, u, h_c
+
+
+_POINT_COLS = (C_ARM, C_ZREL, C_RADIUS, C_ANGLE, C_G, C_A1, C_B1, C_YWHEEL)
+
+
+def _fill_boundary_rows(tb):
+    """Rows whose lowest point is the branch's end (not a contact point): keep their gap and
+    its slope (the rail slope there), take the point data of the nearest interior row."""
+    good = np.nonzero(tb[C_VALID] > 0.5)[0]
+    if good.size == 0:
+        return
+    for i in np.nonzero(tb[C_VALID] < 0.5)[0]:
+        j = good[np.argmin(np.abs(good - i))]
+        for c in _POINT_COLS:
+            tb[c, i] = tb[c, j]
+
+
+def _pair_tables(pair, y_max, step, e, nu):
+    splits = branch_splits(pair)
+    tab, u, _ = branch_table(pair, y_max, step, splits, e, nu)
+    return tab, u, tuple(splits)
+
+
+@functools.lru_cache(maxsize=16)
+def _standard_tables(wheel, rail, inclination, gauge, flange_back, radius, e, nu, y_max, step):
+    """Branch tables of standard profiles, cached (a sweep builds the same ones every run)."""
+    setup = {"gauge": gauge, "flange_back": flange_back, "nominal_radius": radius,
+             "inclination": inclination}
+    pair = geo.prepare_pair(standard_profile(wheel, "wheel"), standard_profile(rail, "rail"),
+                            setup)
+    tab, u, splits = _pair_tables(pair, y_max, step, e, nu)
+    tab.flags.writeable = False
+    return tab, u, splits
+
+
+def _law_options(law, mesh, pressure):
+    code = LAW_CODES[check_choice("law", law, LAWS)]
+    try:
+        nx, ny = (int(v) for v in mesh)
+        ok = (nx, ny) == tuple(mesh) and 2 <= nx <= MAX_MESH and 2 <= ny <= MAX_MESH
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise RailregenInputError(
+            f"mesh = {mesh!r}: expected two integers (nx, ny) in [2, {MAX_MESH}]")
+    pcode = PRESSURES[check_choice("pressure", pressure, tuple(PRESSURES))]
+    return code, nx, ny, pcode
+
+
+def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
+                    law="shen-hedrick-elkins", mu=0.3, wheel_radius=0.43, young_modulus=2.1e11,
+                    poisson_ratio=0.28, y_max=0.012, step=2e-4, contact_constant=None, *,
+                    flange_back=1.360, mesh=DEFAULT_MESH, pressure="parabolic", k_a=1.0,
+                    k_s=1.0, spin=True, min_speed=MIN_SPEED, pair=None) -> tuple:
+    """Build the arguments of :func:`wheelset_contact` (geometry tables, material, creep law).
+
+    Parameters
+    ----------
+    wheel, rail : str
+        Standard profile names (``'s1002'``, ``'60e1'``), see
+        :func:`railregen.contact.profiles.standard_profile`; ignored when ``pair`` is given.
+    inclination : str or float
+        Rail inclination, ``'1/40'``, ``'1:40'`` or a tangent (0 … 0.1).
+    gauge : float
+        Track gauge [m] (1.0 … 1.7), measured 14 mm below the top of rail.
+    law : str
+        Creep law, one of ``railregen.contact.creep.LAWS``: "kalker-linear",
+        "shen-hedrick-elkins", "fastsim", "polach".
+    mu : float
+        Friction coefficient [-], (0, 2].
+    wheel_radius : float
+        Wheel radius at the tape circle [m] (0.2 … 0.7).
+    young_modulus, poisson_ratio : float
+        Steel of wheel and rail [Pa], [-]; shear modulus ``E/(2(1 + ν))``.
+    y_max, step : float
+        Table range ±y_max of each wheel's lateral displacement relative to its rail and its
+        spacing [m]; beyond the range the gap is extrapolated with the end slope.
+    contact_constant : float, optional
+        Use this Hertz constant G [m/N^{2/3}] at every contact instead of the one from the
+        local curvatures (to compare with :mod:`railregen.vehicle.vertical`).
+    flange_back : float
+        Back-to-back spacing [m].
+    mesh, pressure : FASTSIM options (see :func:`railregen.contact.creep.creep_forces`).
+    k_a, k_s, spin : Polach options (idem).
+    min_speed : float
+        Creepages are divided by max(V, min_speed) [m/s] (> 0).
+    pair : railregen.contact.geometry.ContactPair, optional
+        Placed profiles (e.g. from profile files); overrides wheel, rail, gauge, inclination,
+        wheel_radius and flange_back.
+
+    Returns
+    -------
+    tuple
+        ``(tab, par, ipar, gpar)``: the tables ``(len(ROLL_NODES), n_branches, N_COLS, n)``
+        of :func:`branch_table`, the float parameters ``P_*``, the integer options (law code,
+        nx, ny, pressure code, spin) and ``[contact_constant or 0, *splits]``.
+    """
+    code, nx, ny, pcode = _law_options(law, mesh, pressure)
+    mu = float(check_range("mu", mu, 0.0, 2.0, lo_open=True))
+    e = float(check_range("young_modulus", young_modulus, 1e9, 1e13, unit="Pa"))
+    nu = float(check_range("poisson_ratio", poisson_ratio, 0.0, 0.5, hi_open=True))
+    k_a = float(check_range("k_a", k_a, 0.0, 1.0, lo_open=True))
+    k_s = float(check_range("k_s", k_s, 0.0, 1.0, lo_open=True))
+    min_speed = float(check_range("min_speed", min_speed, 0.0, 100.0, lo_open=True,
+                                  unit="m/s"))
+    y_max = float(check_range("y_max", y_max, 0.0, 0.03, lo_open=True, unit="m"))
+    step = float(check_range("step", step, 1e-6, y_max, unit="m"))
+    g_const = 0.0
+    if contact_constant is not None:
+        g_const = float(check_range("contact_constant", contact_constant, 1e-9, 1e-6,
+                                    unit="m/N^(2/3)"))
+    if pair is None:
+        key = (str(wheel).lower(), str(rail).lower(), geo.parse_inclination(inclination),
+               float(check_range("gauge", gauge, 1.0, 1.7, unit="m")),
+               float(check_range("flange_back", flange_back, 0.9, 1.65, unit="m")),
+               float(check_range("wheel_radius", wheel_radius, 0.2, 0.7, unit="m")),
+               e, nu, y_max, step)
+        tab, u, splits = _standard_tables(*key)
+        tab = tab.copy()
+    else:
+        tab, u, splits = _pair_tables(pair, y_max, step, e, nu)
+    i0 = u.size // 2
+    j0 = ROLL_NODES.size // 2
+    par = np.zeros(N_PAR)
+    par[P_U0] = u[0]
+    par[P_DU] = step
+    par[P_PHI0] = ROLL_NODES[0]
+    par[P_DPHI] = ROLL_NODES[1] - ROLL_NODES[0]
+    par[P_R0] = tab[j0, 0, C_RADIUS, i0]
+    par[P_MU] = mu
+    par[P_GS] = e / (2.0 * (1.0 + nu))
+    par[P_NU] = nu
+    par[P_KA] = k_a
+    par[P_KS] = k_s
+    par[P_VMIN] = min_speed
+    par[P_HALF_SPAN] = tab[j0, 0, C_ARM, i0]
+    ipar = np.array([code, nx, ny, pcode, int(bool(spin))], dtype=np.int64)
+    gpar = np.array([g_const, *splits])
+    return (np.ascontiguousarray(tab), par, ipar, gpar)
+
+
+def nominal_rolling_radius(args):
+    """Rolling radius r₀ of the centred wheelset [m]: the nominal spin speed is V/r₀."""
+    return float(args[1][P_R0])
+
+
+def contact_half_span(args):
+    """Lateral distance of a centred wheelset's tread contact from its centre [m]."""
+    return float(args[1][P_HALF_SPAN])
+
+
+def static_deflection(args, wheel_load):
+    """Wheelset height z [m] (negative) at which a centred wheelset carries ``wheel_load`` [N]
+    vertically on each tread: ``z = −G·(Q/cos γ)^{2/3}/cos γ`` (tread G and γ at u = 0)."""
+    q = float(check_range("wheel_load", wheel_load, 0.0, unit="N"))
+    tab, par, _, gpar = args
+    j0, i0 = tab.shape[0] // 2, tab.shape[3] // 2
+    g = gpar[0] if gpar[0] > 0.0 else tab[j0, 0, C_G, i0]
+    c = math.cos(tab[j0, 0, C_ANGLE, i0])
+    return -g * (q / c) ** (2.0 / 3.0) / c
+
+
+# --- compiled kernel --------------------------------------------------------------------------
+
+@njit(cache=True)
+def _gap_nb(tb, i, t, du):
+    """Branch gap at grid interval i, fraction t (Hermite, slopes −tan γ; linear outside)."""
+    g0 = tb[C_GAP, i]
+    g1 = tb[C_GAP, i + 1]
+    if g0 >= 0.5 * NO_CONTACT_GAP or g1 >= 0.5 * NO_CONTACT_GAP:
+        return NO_CONTACT_GAP
+    m0 = tb[C_SLOPE, i] * du
+    m1 = tb[C_SLOPE, i + 1] * du
+    if t < 0.0:
+        return g0 + t * m0
+    if t > 1.0:
+        return g1 + (t - 1.0) * m1
+    t2 = t * t
+    t3 = t2 * t
+    return ((2.0 * t3 - 3.0 * t2 + 1.0) * g0 + (t3 - 2.0 * t2 + t) * m0
+            + (3.0 * t2 - 2.0 * t3) * g1 + (t3 - t2) * m1)
+
+
+@njit(cache=True)
+def _lin_nb(tb, c, i, t):
+    return tb[c, i] + t * (tb[c, i + 1] - tb[c, i])
+
+
+@njit(cache=True)
+def _branch_nb(tb, u, dphi, u0, du, g_const):
+    """One branch of one wheel from its table at one roll node, the remaining roll ``dphi``
+    applied as a translation of the contact region (module docstring).
+
+    Returns gap, γ, arm, z_c, G, a₁, b₁, r, wheel coordinate.
+    """
+    n = tb.shape[1]
+    x = (u - u0) / du
+    i = min(max(int(math.floor(x)), 0), n - 2)
+    tc = min(max(x - i, 0.0), 1.0)
+    lift = 0.0
+    if dphi != 0.0:
+        arm0 = _lin_nb(tb, C_ARM, i, tc)
+        zrel0 = _lin_nb(tb, C_ZREL, i, tc)
+        sp = math.sin(dphi)
+        cp = math.cos(dphi)
+        u = u + arm0 * (cp - 1.0) - zrel0 * sp
+        lift = arm0 * sp + zrel0 * (cp - 1.0)
+        x = (u - u0) / du
+        i = min(max(int(math.floor(x)), 0), n - 2)
+    t = x - i
+    tc = min(max(t, 0.0), 1.0)
+    return (_gap_nb(tb, i, t, du) + lift, _lin_nb(tb, C_ANGLE, i, tc),
+            _lin_nb(tb, C_ARM, i, tc), _lin_nb(tb, C_ZREL, i, tc),
+            g_const if g_const > 0.0 else _lin_nb(tb, C_G, i, tc), _lin_nb(tb, C_A1, i, tc),
+            _lin_nb(tb, C_B1, i, tc), _lin_nb(tb, C_RADIUS, i, tc),
+            _lin_nb(tb, C_YWHEEL, i, tc))
+
+
+@njit(cache=True)
+def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat,
+             rail_vert, rail_lat_rate, rail_vert_rate, kappa_c, roll_rel, forces, out, side):
+    """All contact branches of one wheel; adds to ``forces``, fills the tread row ``side`` and
+    the flange row ``side + 2`` of ``out`` (the flange branches summed, see the docs)."""
+    tab, par, ipar, gpar = args
+    n_phi = tab.shape[0]
+    u = sigma * (y - rail_lat)
+    phi_side = sigma * roll
+    v_ref = max(speed, par[P_VMIN])
+    # roll: each of the two table nodes around φ_side takes the rest of the roll as a
+    # translation of the contact region, then the two are blended linearly (continuous in φ)
+    xp = (phi_side - par[P_PHI0]) / par[P_DPHI]
+    j = min(max(int(math.floor(xp)), 0), n_phi - 2)
+    w = min(max(xp - j, 0.0), 1.0)
+    d0 = phi_side - (par[P_PHI0] + j * par[P_DPHI])
+    d1 = d0 - par[P_DPHI]
+    for jj in range(N_CONTACT_OUT):
+        out[side, jj] = 0.0
+        out[side + 2, jj] = 0.0
+    for k in range(tab.shape[1]):
+        g0, gam0, arm0, zc0, gh0, a10, b10, rr0, yw0 = _branch_nb(
+            tab[j, k], u, d0, par[P_U0], par[P_DU], gpar[0])
+        if g0 + z - rail_vert > CLEAR_GAP:
+            continue              # far from contact at both nodes (they differ by < 1 mm)
+        g1, gam1, arm1, zc1, gh1, a11, b11, rr1, yw1 = _branch_nb(
+            tab[j + 1, k], u, d1, par[P_U0], par[P_DU], gpar[0])
+        if g0 >= 0.5 * NO_CONTACT_GAP or g1 >= 0.5 * NO_CONTACT_GAP:
+            continue
+        gam = gam0 + w * (gam1 - gam0)
+        sg = math.sin(gam)
+        cg = math.cos(gam)
+        delta = -(g0 + w * (g1 - g0) + z - rail_vert) * cg
+        if delta <= 0.0:
+            continue
+        nf = (delta / (gh0 + w * (gh1 - gh0))) ** 1.5
+        c3 = nf ** (1.0 / 3.0)
+        a = (a10 + w * (a11 - a10)) * c3
+        b = (b10 + w * (b11 - b10)) * c3
+        r = rr0 + w * (rr1 - rr0)
+        yc = sigma * (arm0 + w * (arm1 - arm0))
+        zc = zc0 + w * (zc1 - zc0)
+        # slip velocity of the wheel's material point at the contact (module docstring)
+        vx = speed - speed * kappa_c * (y + yc) - yawd * yc - omega * r * math.cos(yaw)
+        vy = yd - rolld * zc - omega * r * math.sin(yaw) - rail_lat_rate
+        vz = zd + rolld * yc - rail_vert_rate
+        xi_x = vx / v_ref
+        xi_y = (vy * cg + sigma * vz * sg) / v_ref
+        spin = ((speed * kappa_c + yawd) * cg
+                - sigma * omega * math.sin(gam - sigma * roll_rel)) / v_ref
+        # Kalker's table covers 0.1 <= a/b <= 10: keep the area, clip the ratio there
+        ac, bc = a, b
+        ratio = a / b
+        if ratio < MIN_AXIS_RATIO:
+            ac = math.sqrt(a * b * MIN_AXIS_RATIO)
+            bc = math.sqrt(a * b / MIN_AXIS_RATIO)
+        elif ratio > MAX_AXIS_RATIO:
+            ac = math.sqrt(a * b * MAX_AXIS_RATIO)
+            bc = math.sqrt(a * b / MAX_AXIS_RATIO)
+        fx, fy, mz, _ = creep_forces_nb(ipar[0], xi_x, xi_y, spin, ac, bc, nf, par[P_MU],
+                                        par[P_GS], par[P_NU], ipar[1], ipar[2], ipar[3],
+                                        par[P_KA], par[P_KS], ipar[4] != 0)
+        ny_ = -sigma * sg
+        f_y = nf * ny_ + fy * cg
+        f_z = nf * cg + fy * sigma * sg
+        forces[0] += fx
+        forces[1] += f_y
+        forces[2] += f_z
+        forces[3] += yc * f_z - zc * f_y
+        forces[4] += zc * fx + mz * ny_
+        forces[5] += -yc * fx + mz * cg
+        tg = abs(fx * xi_x) + abs(fy * xi_y)
+        row = out[side] if k == 0 else out[side + 2]
+        if nf > row[O_N]:         # the point's own quantities: of its most loaded branch
+            row[O_XI_X] = xi_x
+            row[O_XI_Y] = xi_y
+            row[O_SPIN] = spin
+            row[O_ANGLE] = gam
+            row[O_RADIUS] = r
+            row[O_A] = a
+            row[O_B] = b
+            row[O_Y] = yw0 + w * (yw1 - yw0)
+        row[O_N] += nf
+        row[O_FX] += fx
+        row[O_FY] += fy
+        row[O_MZ] += mz
+        row[O_TG] += tg
+        row[O_TGS] += tg + abs(mz * spin)
+
+
+@njit(cache=True)
+def wheelset_contact(args, speed, y, z, roll, yaw, yd, zd, rolld, yawd, spin_dev, rail_lat_l,
+                     rail_lat_r, rail_vert_l, rail_vert_r, rail_lat_rate_l, rail_lat_rate_r,
+                     rail_vert_rate_l, rail_vert_rate_r, curvature, cant, forces, out):
+    """Forces of both rails on one wheelset and the per-contact outputs (compiled).
+
+    All in the track-following frame of the wheelset's station: x forward, y left, z up;
+    roll positive left side up, yaw positive nose left.
+
+    Parameters
+    ----------
+    args : tuple
+        From :func:`wheel_rail_args`.
+    speed : float
+        Vehicle speed V [m/s].
+    y, z, roll, yaw : float
+        Wheelset displacement from the centred position on nominal rails [m, m, rad, rad];
+        z = 0: centred wheelset just touching the nominal rails (no load).
+    yd, zd, rolld, yawd : float
+        Their rates [m/s, m/s, rad/s, rad/s].
+    spin_dev : float
+        Spin speed minus V/r₀ [rad/s] (r₀: :func:`nominal_rolling_radius`); positive: faster,
+        traction.
+    rail_lat_l, rail_lat_r, rail_vert_l, rail_vert_r : float
+        Rail displacements (irregularity), lateral positive left, vertical positive up [m].
+    rail_lat_rate_l, rail_lat_rate_r, rail_vert_rate_l, rail_vert_rate_r : float
+        Their rates at the wheelset's station [m/s].
+    curvature : float
+        Track curvature κ [1/m] (positive curving left).
+    cant : float
+        Cant angle [rad] (only cos(cant) enters, in the frame's yaw rate).
+    forces : numpy.ndarray
+        Out, length 6: [F_x, F_y, F_z, M_x, M_y, M_z] on the wheelset about its centre [N, N·m].
+    out : numpy.ndarray
+        Out, (N_POINTS, N_CONTACT_OUT): CONTACT_OUTPUTS per point (zeros where inactive).
+    """
+    for j in range(6):
+        forces[j] = 0.0
+    par = args[1]
+    omega = speed / par[P_R0] + spin_dev
+    kappa_c = curvature * math.cos(cant)
+    roll_rel = roll - (rail_vert_l - rail_vert_r) / (2.0 * par[P_HALF_SPAN])
+    _side_nb(args, 1.0, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat_l,
+             rail_vert_l, rail_lat_rate_l, rail_vert_rate_l, kappa_c, roll_rel, forces, out, 0)
+    _side_nb(args, -1.0, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat_r,
+             rail_vert_r, rail_lat_rate_r, rail_vert_rate_r, kappa_c, roll_rel, forces, out, 1)
+
+
+# --- Python convenience -----------------------------------------------------------------------
+
+_STATE = ("y", "z", "roll", "yaw", "yd", "zd", "rolld", "yawd", "spin_dev", "rail_lat_l",
+          "rail_lat_r", "rail_vert_l", "rail_vert_r", "rail_lat_rate_l", "rail_lat_rate_r",
+          "rail_vert_rate_l", "rail_vert_rate_r", "curvature", "cant")
+
+
+def contact_forces(args, speed, **state):
+    """Checked Python wrapper of :func:`wheelset_contact` (arrays in, dict out).
+
+    Parameters
+    ----------
+    args : tuple
+        From :func:`wheel_rail_args`.
+    speed : float or array_like
+        V [m/s], ≥ 0.
+    **state : float or array_like
+        Any of the kernel's state arguments by name (``y``, ``z``, ``roll``, ``yaw``, ``yd``,
+        ``zd``, ``rolld``, ``yawd``, ``spin_dev``, ``rail_lat_l`` … ``cant``), default 0;
+        all broadcast together.
+
+    Returns
+    -------
+    dict
+        ``"forces"`` (shape + (6,)), and per output name of :data:`CONTACT_OUTPUTS` an array of
+        shape + (N_POINTS,) (points in :data:`POINT_NAMES` order).
+    """
+    unknown = sorted(set(state) - set(_STATE))
+    if unknown:
+        raise RailregenInputError(
+            f"{unknown[0]} is not a state argument; allowed: {', '.join(_STATE)}")
+    v = check_range("speed", speed, 0.0, 200.0, unit="m/s")
+    vals = [check_range(k, state.get(k, 0.0)) for k in _STATE]
+    arrays = np.broadcast_arrays(v, *vals)
+    shp = arrays[0].shape
+    flat = [np.ascontiguousarray(a, dtype=float).ravel() for a in arrays]
+    m = flat[0].size
+    forces = np.empty((m, 6))
+    out = np.empty((m, N_POINTS, N_CONTACT_OUT))
+    _many(args, *flat, forces, out)
+    res = {"forces": forces.reshape(shp + (6,))}
+    for j, name in enumerate(CONTACT_OUTPUTS):
+        res[name] = out[:, :, j].reshape(shp + (N_POINTS,))
+    return res
+
+
+@njit(cache=True)
+def _many(args, v, y, z, roll, yaw, yd, zd, rolld, yawd, sd, yll, ylr, zvl, zvr, yrl, yrr, zrl,
+          zrr, kap, cant, forces, out):
+    for j in range(v.shape[0]):
+        wheelset_contact(args, v[j], y[j], z[j], roll[j], yaw[j], yd[j], zd[j], rolld[j],
+                         yawd[j], sd[j], yll[j], ylr[j], zvl[j], zvr[j], yrl[j], yrr[j], zrl[j],
+                         zrr[j], kap[j], cant[j], forces[j], out[j])
