@@ -249,10 +249,20 @@ def run(
     track_model: Annotated[str | None, typer.Option(
         help="rigid (default), a lumped track layer under each wheel (ballasted, slab) or a "
              "track-layer YAML")] = None,
+    model: Annotated[str | None, typer.Option(
+        help="vertical (17 DoF, default) or full (3-D with wheel-rail contact)")] = None,
+    curve: Annotated[str | None, typer.Option(
+        help="full model: designed track c1..c6 (seed 001 Table 5), straight (default) or a "
+             "track-geometry YAML of segments")] = None,
+    creep_law: Annotated[str | None, typer.Option(
+        help="full model: kalker-linear, shen-hedrick-elkins (default), fastsim or polach")
+    ] = None,
+    friction: Annotated[float | None, typer.Option(
+        help="full model: wheel-rail friction coefficient (default 0.3)")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
 ) -> None:
-    """Run the vertical vehicle on a track; write summary.json, results.nc, spectra.nc, plots,
-    report."""
+    """Run the vehicle (vertical, or --model full) on a track; write summary.json, results.nc,
+    spectra.nc, plots, report."""
     from railregen.config.damper import load_damper
     from railregen.vehicle.report import run_to_dir
 
@@ -260,7 +270,8 @@ def run(
         sc = scenario_from_options(scenario, vehicle=vehicle, primary_damper=damper,
                                    secondary_damper=secondary_damper, speed_kmh=speed,
                                    track=track, length=length, seed=seed, load=load,
-                                   outputs=outputs, track_model=track_model)
+                                   outputs=outputs, track_model=track_model, model=model,
+                                   curve=curve, creep_law=creep_law, friction=friction)
         if compare is not None:
             load_damper(compare)
         s = run_to_dir(sc, out, compare)
@@ -270,6 +281,11 @@ def run(
     typer.echo(f"carbody RMS {s['carbody_rms_acceleration_z_m_s2']:.3f} m/s2, primary damper "
                f"{prim['mean_input_power_W']:.2f} W in / {prim['mean_output_power_W']:.2f} W out,"
                f" real-time factor {s['real_time_factor']:.2f}  -> {out}")
+    if s.get("model") == "full":
+        tg = s["wear"].get("t_gamma", {}).get("mean_N", [float("nan")])
+        typer.echo(f"full model: N_MV centre {s['comfort']['nmv']:.2f}, max |Y/Q| "
+                   f"{max(s['safety']['max_abs_Y_over_Q']):.3f}, mean T-gamma leading wheel "
+                   f"{tg[0]:.1f} N")
 
 
 @app.command()
@@ -365,6 +381,12 @@ def _register_optional() -> None:
         pass
     else:
         app.command("contact")(contact)
+    try:
+        from railregen.vehicle.stability import stability
+    except ImportError:  # pragma: no cover
+        pass
+    else:
+        app.command("stability")(stability)
     try:
         from railregen.track.cli import track
     except ImportError:  # pragma: no cover

@@ -21,6 +21,15 @@ from railregen.config.vehicle import VehicleConfig, load_vehicle
 from railregen.errors import RailregenInputError
 from railregen.track.irregularity import SPECTRUM_NAMES
 
+CURVE_NAMES = ("c1", "c2", "c3", "c4", "c5", "c6", "straight")
+"""Designed-track presets of :func:`railregen.track.geometry.preset_track` (seed 001 Table 5)."""
+
+CREEP_LAWS = ("kalker-linear", "shen-hedrick-elkins", "fastsim", "polach")
+"""Creep laws of :mod:`railregen.contact.creep` (``LAWS``) selectable for the full model."""
+
+MIN_CURVE_RADIUS = 150.0
+"""Smallest curve radius accepted in a user track file [m] (issue 5)."""
+
 
 class RunSolver(_Model):
     """Integrator settings. ``method``: ``"auto"`` takes the explicit Dormand–Prince 5(4)
@@ -36,7 +45,7 @@ class RunSolver(_Model):
 
 
 class Scenario(_Model):
-    """One run of the vertical vehicle on a straight track at constant speed.
+    """One run of the vehicle (vertical model, or the full 3-D model) at constant speed.
 
     ``track`` is either the name of an irregularity spectrum (``SPECTRUM_NAMES``, synthesised
     with ``seed``) or the path of a measured irregularity CSV
@@ -47,6 +56,11 @@ class Scenario(_Model):
     (default), a track-layer preset (``TRACK_LAYER_PRESETS``: ``ballasted``, ``slab``), a YAML
     file or a :class:`~railregen.config.track_layer.TrackLayerConfig` mapping: the optional
     lumped track layer under each wheel (docs/vehicle.md).
+
+    ``model``: ``"vertical"`` (17 DoF, docs/vehicle.md) or ``"full"`` (3-D, docs/full_model.md).
+    The full model also uses ``curve`` (a designed-track preset ``c1``..``c6``, ``straight``, or
+    a YAML file of segments, :func:`curve_from_file`), ``creep_law`` and ``friction`` (wheel–rail
+    coefficient μ). ``irregularity_scale`` multiplies the rail irregularity (0: smooth track).
     """
 
     vehicle: str | VehicleConfig = "crh380a"
@@ -58,7 +72,12 @@ class Scenario(_Model):
     length: Annotated[float, _q("m", gt=0, le=2e5)] = 2000.0
     run_in: Annotated[float, _q("m", ge=0, le=1e4)] = 200.0
     seed: Annotated[int, _q("1", ge=0, le=2**31)] = 1
-    model: Literal["vertical"] = "vertical"
+    model: Literal["vertical", "full"] = "vertical"
+    curve: str = "straight"
+    creep_law: Literal["kalker-linear", "shen-hedrick-elkins", "fastsim", "polach"] = \
+        "shen-hedrick-elkins"
+    friction: Annotated[float, _q("1", gt=0, le=1)] = 0.3
+    irregularity_scale: Annotated[float, _q("1", ge=0, le=10)] = 1.0
     solver: RunSolver = RunSolver()
     outputs: Literal["standard", "full"] = "standard"
     track_model: str | TrackLayerConfig = RIGID
@@ -92,6 +111,39 @@ class Scenario(_Model):
         raise ValueError(f"{v!r} is neither a spectrum ({', '.join(SPECTRUM_NAMES)}) nor a "
                          f"measured irregularity CSV file")
 
+    @field_validator("curve")
+    @classmethod
+    def _curve(cls, v: str) -> str:
+        if v in CURVE_NAMES:
+            return v
+        path = Path(v)
+        if path.suffix.lower() in (".yaml", ".yml") and path.is_file():
+            return v
+        raise ValueError(f"{v!r} is neither a designed-track preset ({', '.join(CURVE_NAMES)}) "
+                         f"nor a track-geometry .yaml file")
+
+    def resolved_curve(self):
+        """The designed track geometry (:class:`~railregen.track.geometry.TrackGeometry`)."""
+        from railregen.track.geometry import preset_track
+
+        if self.curve in CURVE_NAMES:
+            return preset_track(self.curve).geometry
+        return curve_from_file(Path(self.curve))
+
+    def resolved_full_vehicle(self):
+        """The 3-D vehicle (:class:`~railregen.config.full_vehicle.FullVehicleConfig`) with the
+        load case applied; ``vehicle: crh380a`` maps to the ``crh380a-full`` preset."""
+        from railregen.config.full_vehicle import FullVehicleConfig, load_full_vehicle
+
+        v = self.vehicle
+        if not isinstance(v, FullVehicleConfig):
+            if isinstance(v, VehicleConfig):
+                raise RailregenInputError(
+                    f"vehicle = {v.name!r}: the full model needs a 3-D vehicle (allowed: the "
+                    f"crh380a-full preset or a YAML file of FullVehicleConfig fields)")
+            v = load_full_vehicle(v)
+        return v.with_load(self.load)
+
     def measured_track(self) -> Path | None:
         """Path of the measured irregularity CSV, or None when ``track`` names a spectrum."""
         return None if self.track in SPECTRUM_NAMES else Path(self.track)
@@ -121,10 +173,72 @@ def scenario_from_dict(data: dict) -> Scenario:
         # range …)`` rather than the error of the union's ``str`` branch
         data = {**data, "track_model": track_layer_from_dict(data["track_model"])}
     sc = validate(Scenario, data)
-    sc.resolved_vehicle()
+    if sc.model == "full":
+        sc.resolved_full_vehicle()
+        sc.resolved_curve()
+    else:
+        sc.resolved_vehicle()
     sc.resolved_dampers()
     sc.resolved_track_layer()
     return sc
+
+
+def curve_from_file(path: Path):
+    """Designed track geometry from a YAML file of segments, in running order::
+
+        segments:
+          - {type: straight, length: 500}
+          - {type: transition, length: 380}
+          - {type: curve, length: 1000, radius: 3000, cant: 0.15, direction: left}
+
+    Lengths, radius and cant in metres; radius at least :data:`MIN_CURVE_RADIUS`.
+    """
+    from railregen.track.geometry import Curve, Straight, TrackGeometry, Transition
+
+    label = f"curve = {str(path)!r}"
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise RailregenInputError(f"{label}: cannot read ({exc})") from None
+    segs = data.get("segments") if isinstance(data, dict) else None
+    if not isinstance(segs, list) or not segs:
+        raise RailregenInputError(f"{label}: expected a mapping with a non-empty 'segments' "
+                                  f"list (types: straight, transition, curve)")
+    out = []
+    for i, seg in enumerate(segs):
+        field = f"curve.segments[{i}]"
+        if not isinstance(seg, dict) or seg.get("type") not in ("straight", "transition",
+                                                                 "curve"):
+            raise RailregenInputError(f"{field}.type = {seg!r}: allowed: straight, transition, "
+                                      f"curve")
+        kind = seg["type"]
+        allowed = {"straight": {"length"}, "transition": {"length"},
+                   "curve": {"length", "radius", "cant", "direction"}}[kind] | {"type"}
+        extra = set(seg) - allowed
+        if extra:
+            raise RailregenInputError(f"{field}: unknown field(s) {', '.join(sorted(extra))} "
+                                      f"(allowed: {', '.join(sorted(allowed - {'type'}))})")
+        for name in ("length", "radius", "cant"):
+            if name in seg and not isinstance(seg[name], int | float):
+                raise RailregenInputError(f"{field}.{name} = {seg[name]!r}: expected a number "
+                                          f"(m)")
+        if "length" not in seg:
+            raise RailregenInputError(f"{field}.length: missing (m, > 0)")
+        if kind == "curve":
+            radius = seg.get("radius")
+            if radius is None or not MIN_CURVE_RADIUS <= radius <= 1e7:
+                raise RailregenInputError(
+                    f"{field}.radius = {radius!r} m: out of range (allowed "
+                    f"[{MIN_CURVE_RADIUS:g}, 1e7] m)")
+            out.append(Curve(float(seg["length"]), float(radius), float(seg.get("cant", 0.0)),
+                             seg.get("direction", "left")))
+        else:
+            cls = Straight if kind == "straight" else Transition
+            out.append(cls(float(seg["length"])))
+    try:
+        return TrackGeometry(out)
+    except RailregenInputError as exc:
+        raise RailregenInputError(f"curve: {exc}") from None
 
 
 def load_scenario(path: Path) -> Scenario:
@@ -140,6 +254,10 @@ def load_scenario(path: Path) -> Scenario:
         beside = Path(path).parent / track
         if beside.is_file():
             data["track"] = str(beside)
+    curve = data.get("curve") if isinstance(data, dict) else None
+    if (isinstance(curve, str) and curve not in CURVE_NAMES and not Path(curve).is_absolute()
+            and (Path(path).parent / curve).is_file()):
+        data["curve"] = str(Path(path).parent / curve)
     layer = data.get("track_model") if isinstance(data, dict) else None
     if (isinstance(layer, str) and layer != RIGID and layer not in TRACK_LAYER_PRESETS
             and not Path(layer).is_absolute() and (Path(path).parent / layer).is_file()):

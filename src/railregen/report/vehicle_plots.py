@@ -26,7 +26,7 @@ def vehicle_figures(runs: dict, out: Path) -> list[str]:
         fs = (t.size - 1) / (t[-1] - t[0])
         for row, (var, title) in enumerate((("carbody_acceleration_centre", "carbody centre"),
                                             (None, "bogie 1"))):
-            a = ds[var].values[w] if var else ds["qddot"].values[w, 3]
+            a = ds[var].values[w] if var else ds["qddot"].sel(dof="bogie1_bounce").values[w]
             axes[row, 0].plot(t, a, lw=0.6, label=label)
             f, p = welch_psd(a, fs, resolution=0.25)
             axes[row, 1].semilogy(f, p, lw=0.8, label=label)

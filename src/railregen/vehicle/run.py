@@ -74,30 +74,7 @@ def _excitation(sc: Scenario, geom, rate: float):
     if path is None:
         irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
     else:
-        try:
-            m = read_irregularity_csv(path)
-        except RailregenInputError as exc:
-            raise RailregenInputError(f"track: {exc}") from None
-        if not {"left_vertical", "right_vertical"} & set(m.measured):
-            raise RailregenInputError(
-                f"track = {str(path)!r}: no vertical column; allowed: left_vertical and/or "
-                f"right_vertical (a missing rail is zero)")
-        need = total + span
-        covered = float(m.distance[-1] - m.distance[0])
-        if covered < need * (1 - 1e-12):
-            raise RailregenInputError(
-                f"track = {str(path)!r}: the measured irregularity covers {covered:g} m; "
-                f"allowed: at least {need:g} m (run_in {sc.run_in:g} + length {sc.length:g} + "
-                f"wheel span {span:g} m)")
-        k = min(int(np.searchsorted(m.distance, m.distance[0] + need * (1 - 1e-12))),
-                m.distance.size - 1)
-        cut = MeasuredIrregularity(m.distance[:k + 1],
-                                   {n: a[:k + 1] for n, a in m.signals.items()},
-                                   m.measured, m.source)
-        extent = float(cut.distance[-1] - cut.distance[0])
-        step = max(float(np.min(np.diff(cut.distance))), 0.1)
-        spacing = extent / math.ceil(extent / step - 1e-9)
-        irr = resample_irregularity(cut, spacing=spacing)
+        irr = measured_irregularity(sc, span)
     duration = total / speed
     exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
                            duration=duration)
@@ -109,6 +86,37 @@ def _excitation(sc: Scenario, geom, rate: float):
         rd[2 * j] = exc.velocity["left_vertical"][j]
         rd[2 * j + 1] = exc.velocity["right_vertical"][j]
     return r, rd, 1.0 / rate, duration, speed
+
+
+def measured_irregularity(sc: Scenario, span: float):
+    """The scenario's measured irregularity CSV cut to ``run_in + length + span`` and resampled
+    onto a uniform grid (:func:`_excitation`); all four rail signals (a missing one is zero)."""
+    path = sc.measured_track()
+    total = sc.run_in + sc.length
+    try:
+        m = read_irregularity_csv(path)
+    except RailregenInputError as exc:
+        raise RailregenInputError(f"track: {exc}") from None
+    if not {"left_vertical", "right_vertical"} & set(m.measured):
+        raise RailregenInputError(
+            f"track = {str(path)!r}: no vertical column; allowed: left_vertical and/or "
+            f"right_vertical (a missing rail is zero)")
+    need = total + span
+    covered = float(m.distance[-1] - m.distance[0])
+    if covered < need * (1 - 1e-12):
+        raise RailregenInputError(
+            f"track = {str(path)!r}: the measured irregularity covers {covered:g} m; "
+            f"allowed: at least {need:g} m (run_in {sc.run_in:g} + length {sc.length:g} + "
+            f"wheel span {span:g} m)")
+    k = min(int(np.searchsorted(m.distance, m.distance[0] + need * (1 - 1e-12))),
+            m.distance.size - 1)
+    cut = MeasuredIrregularity(m.distance[:k + 1],
+                               {n: a[:k + 1] for n, a in m.signals.items()},
+                               m.measured, m.source)
+    extent = float(cut.distance[-1] - cut.distance[0])
+    step = max(float(np.min(np.diff(cut.distance))), 0.1)
+    spacing = extent / math.ceil(extent / step - 1e-9)
+    return resample_irregularity(cut, spacing=spacing)
 
 
 def build_system(sc: Scenario):
@@ -223,7 +231,12 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
     """Simulate a scenario; return all channels on the output grid (design.md §5).
 
     ``progress(simulated_s, total_s)``, if given, is called about once per simulated second.
+    ``sc.model = "full"`` runs the 3-D model (:func:`railregen.vehicle.full_run.simulate_full`).
     """
+    if sc.model == "full":
+        from railregen.vehicle.full_run import simulate_full
+
+        return simulate_full(sc, progress)
     sysd = build_system(sc)
     geom = sysd["geometry"]
     nd = len(sysd["configs"])

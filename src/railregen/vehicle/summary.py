@@ -31,6 +31,8 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
     """
     if spectra is None:
         spectra = vehicle_spectra(ds)
+    if ds.attrs.get("model") == "full":
+        return full_run_summary(ds, spectra)
     w = evaluation_slice(ds)
     t = ds["time"].values[w]
     fs = (t.size - 1) / (t[-1] - t[0])
@@ -132,4 +134,130 @@ def track_summary(ds: xr.Dataset, w: slice) -> dict:
         "static_deflection_m": {k.removeprefix("track_static_deflection_").removesuffix("_m"):
                                 ds.attrs[k] for k in ds.attrs
                                 if k.startswith("track_static_deflection_")},
+    }
+
+
+def _nan_safe(fn, *args, **kw):
+    """Comfort figures of records shorter than the standards' windows are NaN."""
+    try:
+        return fn(*args, **kw)
+    except RailregenInputError:
+        return None
+
+
+def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
+    """Summary of a full 3-D run (:func:`railregen.vehicle.full_run.simulate_full`).
+
+    The keys of :func:`run_summary` (the vertical figures, ``energy_balance_error`` NaN: the
+    3-D model has no rail-work channel) plus: lateral carbody and bogie accelerations; comfort
+    with all three axes (EN 12299 N_MV simplified method, Wd on x and y, Wb on z, at the body
+    centre and above both pivots, seed 001 Table 7; Sperling Wz lateral and vertical); wear
+    (Elkins Tγ per wheel with and without the spin term: mean and RMS over the evaluated
+    part, seed 001 §3.2); safety (max |Y/Q| per wheel, max ΔQ/Q, max wheelset lateral force
+    ΣY); the largest uncompensated lateral acceleration and wheelset lateral displacement.
+    """
+    w = evaluation_slice(ds)
+    t = ds["time"].values[w]
+    fs = (t.size - 1) / (t[-1] - t[0])
+    cfg = json.loads(ds.attrs["config"])
+    dampers = []
+    for i, name in enumerate(ds["damper"].values):
+        st = damper_power_stats(
+            t, ds["damper_velocity"].values[w, i], ds["damper_force"].values[w, i],
+            ds["damper_power_in"].values[w, i], ds["damper_power_out"].values[w, i],
+            ds["damper_energy_power_in"].values[w, i], ds["damper_energy_power_out"].values[w, i],
+            ds["distance"].values[w])
+        dampers.append({"name": str(name), "type": ds.attrs["damper_types"][i], **st})
+    comfort = {}
+    for label in ("centre", "pivot1", "pivot2"):
+        ax = ds[f"carbody_acceleration_x_{label}"].values[w]
+        ay = ds[f"carbody_acceleration_y_{label}"].values[w]
+        az = ds[f"carbody_acceleration_{label}"].values[w]
+        nmv = _nan_safe(nmv_simplified, fs, acceleration_x=ax, acceleration_y=ay,
+                        acceleration_z=az)
+        nmv_z = _nan_safe(nmv_simplified, fs, acceleration_z=az)
+        wz = _nan_safe(sperling_index, az, fs, "vertical")
+        wy = _nan_safe(sperling_index, ay, fs, "lateral")
+        comfort[label] = {
+            "nmv": nmv.nmv if nmv is not None else float("nan"),
+            "nmv_windows": nmv.n_windows if nmv is not None else 0,
+            "nmv_vertical": nmv_z.nmv if nmv_z is not None else float("nan"),
+            "sperling_z": float("nan") if wz is None else wz,
+            "sperling_y": float("nan") if wy is None else wy}
+    dofs = list(ds["dof"].values)
+    acc = ds["qddot"].values[w]
+    q = ds["q"].values[w]
+
+    def col(name):
+        return acc[:, dofs.index(name)]
+
+    load = ds["wheel_load"].values[w]
+    q0 = ds["wheel_load_static"].values
+    yq = ds["derailment_quotient"].values[w]
+    lat = ds["wheel_lateral_force"].values[w]
+    wheels = [str(c) for c in ds["contact"].values]
+    wear = {}
+    for key in ("wheel_t_gamma", "wheel_t_gamma_spin"):
+        if key in ds:
+            tg = ds[key].values[w]
+            wear[key.removeprefix("wheel_")] = {
+                "mean_N": [float(x) for x in tg.mean(axis=0)],
+                "rms_N": [float(x) for x in np.sqrt(np.mean(tg**2, axis=0))]}
+    axle = lat[:, 0::2] + lat[:, 1::2]
+    centre_y = ds["carbody_acceleration_y_centre"].values[w]
+    return {
+        "model": "full",
+        "dampers": dampers,
+        "carbody_rms_acceleration_z_m_s2": float(np.std(
+            ds["carbody_acceleration_centre"].values[w])),
+        "carbody_rms_acceleration_z_pivots_m_s2": [
+            float(np.std(ds[f"carbody_acceleration_{p}"].values[w])) for p in ("pivot1", "pivot2")],
+        "carbody_rms_acceleration_y_m_s2": float(np.std(centre_y)),
+        "carbody_rms_acceleration_y_pivots_m_s2": [
+            float(np.std(ds[f"carbody_acceleration_y_{p}"].values[w]))
+            for p in ("pivot1", "pivot2")],
+        "bogie_rms_acceleration_z_m_s2": [float(np.std(col(f"bogie{i}_bounce"))) for i in (1, 2)],
+        "bogie_rms_acceleration_y_m_s2": [float(np.std(col(f"bogie{i}_lateral")))
+                                          for i in (1, 2)],
+        "wheelset_rms_acceleration_z_m_s2": [float(np.std(col(f"wheelset{j}_bounce")))
+                                             for j in range(1, 5)],
+        "carbody_peak_acceleration_z_m_s2": float(np.max(np.abs(
+            ds["carbody_acceleration_centre"].values[w]))),
+        "bogie_peak_acceleration_z_m_s2": [float(np.max(np.abs(col(f"bogie{i}_bounce"))))
+                                           for i in (1, 2)],
+        "comfort": {"nmv": comfort["centre"]["nmv"],
+                    "nmv_vertical": comfort["centre"]["nmv_vertical"],
+                    "sperling_z": comfort["centre"]["sperling_z"],
+                    "sperling_y": comfort["centre"]["sperling_y"],
+                    "positions": comfort,
+                    "note": "EN 12299 N_MV simplified method with x, y (Wd) and z (Wb) floor "
+                            "accelerations; 'nmv_vertical' is its z term alone, as the "
+                            "vertical model reports it"},
+        "wear": {"wheels": wheels, **wear},
+        "safety": {
+            "wheels": wheels,
+            "max_abs_Y_over_Q": [float(x) for x in np.nanmax(np.abs(yq), axis=0)],
+            "max_abs_Y_N": [float(x) for x in np.max(np.abs(lat), axis=0)],
+            "max_abs_wheelset_lateral_force_N": [float(x) for x in np.max(np.abs(axle), axis=0)],
+            "max_wheel_unloading_dQ_over_Q": [float(x) for x in np.max((q0 - load) / q0,
+                                                                       axis=0)]},
+        "max_wheelset_lateral_displacement_m": [
+            float(np.max(np.abs(q[:, dofs.index(f"wheelset{j}_lateral")]))) for j in range(1, 5)],
+        "max_abs_uncompensated_lateral_acceleration_m_s2": float(np.max(np.abs(
+            ds["uncompensated_lateral_acceleration"].values[w]))),
+        "spectra": spectra_summary(spectra),
+        "track": {"model": "rigid", "curve": ds.attrs.get("curve", "straight")},
+        "max_wheel_unloading_dQ_over_Q": float(np.max((q0 - load) / q0)),
+        "loss_of_contact_samples": int(np.sum(load <= 0.0)),
+        "energy_balance_error": float("nan"),
+        "speed_kmh": float(ds.attrs["speed_m_s"] * 3.6),
+        "creep_law": ds.attrs.get("creep_law"),
+        "simulated_time_s": float(ds.attrs["simulated_time_s"]),
+        "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
+        "wall_time_s": float(ds.attrs["wall_time_s"]),
+        "real_time_factor": float(ds.attrs["simulated_time_s"] / ds.attrs["wall_time_s"]),
+        "solver": {k.removeprefix("solver_"): ds.attrs[k] for k in ds.attrs
+                   if k.startswith("solver_")},
+        "railregen_version": ds.attrs["railregen_version"],
+        "config": cfg,
     }

@@ -1,0 +1,113 @@
+"""Vehicle configuration of the full 3-D model (:mod:`railregen.vehicle.full`) and its presets.
+
+:class:`FullVehicleConfig` extends the vertical :class:`~railregen.config.vehicle.VehicleConfig`
+(same masses, vertical stiffnesses and damper spans, so that the two models compare) with the
+yaw and spin inertias, the heights of the centres of gravity and suspension planes, and the
+longitudinal and lateral suspension. Heights are above the rail top [m].
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Annotated
+
+import yaml
+
+from railregen.config.damper import BilinearDamper, _q
+from railregen.config.errors import validate
+from railregen.config.vehicle import VehicleConfig
+from railregen.errors import RailregenInputError
+
+_I = _q("kg*m^2", gt=0, le=1e8)
+_H = _q("m", gt=0, le=5)
+_K = _q("N/m", gt=0, le=1e10)
+_C = _q("N*s/m", gt=0, le=1e8)
+
+
+class FullVehicleConfig(VehicleConfig):
+    """Rigid bodies and suspension of one car in three dimensions (per element values).
+
+    Primary springs per axlebox (8), air springs per bogie side (4), secondary lateral damper
+    and lateral bump stop per bogie (2), yaw dampers per bogie side (4), anti-roll bar and
+    traction rod per bogie (2).
+    """
+
+    carbody_yaw_inertia: Annotated[float, _I]
+    bogie_yaw_inertia: Annotated[float, _I]
+    wheelset_yaw_inertia: Annotated[float, _I]
+    wheelset_spin_inertia: Annotated[float, _I]
+    carbody_cg_height: Annotated[float, _H]
+    bogie_cg_height: Annotated[float, _H]
+    secondary_height: Annotated[float, _H]
+    primary_height: Annotated[float, _H]
+    floor_height: Annotated[float, _H]
+    primary_longitudinal_stiffness: Annotated[float, _K]
+    primary_lateral_stiffness: Annotated[float, _K]
+    secondary_longitudinal_stiffness: Annotated[float, _K]
+    secondary_lateral_stiffness: Annotated[float, _K]
+    secondary_lateral_damping: Annotated[float, _C]
+    secondary_lateral_damping_high: Annotated[float, _C]
+    secondary_lateral_knee_velocity: Annotated[float, _q("m/s", gt=0, le=10)]
+    secondary_lateral_series_stiffness: Annotated[float, _q("N/m", ge=0, le=1e10)]
+    secondary_lateral_damper_height_carbody: Annotated[float, _H]
+    secondary_lateral_damper_height_bogie: Annotated[float, _H]
+    yaw_damping: Annotated[float, _C]
+    yaw_damping_high: Annotated[float, _C]
+    yaw_knee_velocity: Annotated[float, _q("m/s", gt=0, le=10)]
+    yaw_series_stiffness: Annotated[float, _q("N/m", ge=0, le=1e10)]
+    yaw_damper_half_span: Annotated[float, _q("m", gt=0, le=5)]
+    bump_stop_clearance: Annotated[float, _q("m", ge=0, le=0.2)]
+    bump_stop_stiffness: Annotated[float, _q("N/m", ge=0, le=1e10)]
+    anti_roll_stiffness: Annotated[float, _q("N*m/rad", ge=0, le=1e9)]
+    traction_rod_stiffness: Annotated[float, _q("N/m", ge=0, le=1e10)]
+    traction_rod_half_span: Annotated[float, _q("m", ge=0, le=5)] = 0.0
+
+    def with_load(self, case: str | None) -> FullVehicleConfig:
+        """Copy with the carbody mass of a load case; roll, pitch and yaw inertias scale."""
+        if case is None:
+            return self
+        base = super().with_load(case)
+        scale = base.carbody_mass / self.carbody_mass
+        return base.model_copy(update={"carbody_yaw_inertia": self.carbody_yaw_inertia * scale})
+
+    def secondary_lateral_damper(self) -> BilinearDamper:
+        """The secondary lateral damper as a Maxwell element (bilinear, series stiffness)."""
+        return BilinearDamper(name="secondary-lateral", damping_low=self.secondary_lateral_damping,
+                              damping_high=self.secondary_lateral_damping_high,
+                              knee_velocity=self.secondary_lateral_knee_velocity,
+                              series_stiffness=self.secondary_lateral_series_stiffness,
+                              stroke=0.15)
+
+    def yaw_damper(self) -> BilinearDamper:
+        """The yaw (anti-hunting) damper as a Maxwell element (bilinear, series stiffness)."""
+        return BilinearDamper(name="yaw", damping_low=self.yaw_damping,
+                              damping_high=self.yaw_damping_high,
+                              knee_velocity=self.yaw_knee_velocity,
+                              series_stiffness=self.yaw_series_stiffness, stroke=0.15)
+
+
+FULL_VEHICLE_PRESETS = {"crh380a": "crh380a-full", "crh380a-full": "crh380a-full"}
+"""Names accepted by :func:`load_full_vehicle` → preset file (the vertical preset's name maps to
+its 3-D counterpart, so ``vehicle: crh380a`` works with both models)."""
+
+
+def load_full_vehicle(name_or_path: str | Path) -> FullVehicleConfig:
+    """3-D vehicle preset by name (``crh380a``, ``crh380a-full``), or a YAML file."""
+    label = str(name_or_path)
+    if isinstance(name_or_path, str) and name_or_path in FULL_VEHICLE_PRESETS:
+        text = (resources.files("railregen.config") / "presets" / "vehicles"
+                / f"{FULL_VEHICLE_PRESETS[name_or_path]}.yaml").read_text()
+    else:
+        path = Path(name_or_path)
+        if not (path.suffix.lower() in (".yaml", ".yml") and path.is_file()):
+            raise RailregenInputError(
+                f"vehicle = {label!r}: unknown full-model vehicle preset or file (allowed "
+                f"presets: {', '.join(FULL_VEHICLE_PRESETS)}; or a path to a .yaml file)")
+        text = path.read_text()
+    return full_vehicle_from_dict(yaml.safe_load(text))
+
+
+def full_vehicle_from_dict(data: dict) -> FullVehicleConfig:
+    """Validate a 3-D vehicle mapping; one-line error naming the field on bad input."""
+    return validate(FullVehicleConfig, data, "vehicle")

@@ -1,0 +1,532 @@
+"""Full 3-D vehicle model: carbody, two bogie frames, four wheelsets on curved track.
+
+Coordinates (docs/full_model.md): every body is referred to the track-following frame at its
+own station (x forward along the track centre line, y to the **left**, z **up**, moving at the
+vehicle speed V). DoFs (``DOF_NAMES``, 35): carbody and bogie i = 1 (leading), 2: lateral y,
+bounce z, roll φ (left side up), pitch β (nose up), yaw ψ (nose left); wheelset j = 1..4: y, z,
+φ, ψ and the spin deviation θ_s (rotation about the axle, positive in the sense of rolling
+forward, on top of the nominal V/r0). Longitudinal motion is prescribed (constant speed).
+
+A point of a body at (x_p, y_p, e) from its centre of gravity (e: height above the CG) moves
+(small angles; Garg & Dukkipati 1984 §2, Iwnicki (ed.) 2006 ch. 9)::
+
+    Δx = −y_p·ψ            (the pitch term −e·β is left out: with the longitudinal motion
+                            prescribed it would act as a spurious pitch stiffness)
+    Δy = y + x_p·ψ − e·φ
+    Δz = z + y_p·φ + x_p·β  (wheelsets: no pitch)
+
+Each suspension element is a row ``G`` of the kinematic matrix: its extension is
+``G·(q + q_track)`` (upper body point minus lower body point along its direction), its force
+``F`` (tension positive) acts as ``−Gᵀ·F``, as in :mod:`railregen.vehicle.vertical`. The
+designed track geometry enters through ``q_track(t)``: the lateral offset, heading and cant roll
+of each body's track frame relative to the carbody's (:func:`track_frame_offsets`), so that the
+suspension sees the versine and the relative yaw of stations on a curve. Inertial terms of the
+track frame act on every body (Iwnicki 2006 eq. 9.2 form, track-plane components)::
+
+    lateral   F_y = m·(g·sin θ_t − V²κ·cos θ_t)
+    vertical  F_z = −m·(g·cos θ_t + V²κ·sin θ_t)
+    yaw       M_z = −I_z·V·dκ/dt
+
+with θ_t = asin(h/G) the cant angle (h signed as in :mod:`railregen.track.geometry`). The
+wheelset's spin gives the gyroscopic couples ``+J_y·Ω₀·ψ̇`` (roll) and ``−J_y·Ω₀·φ̇`` (yaw),
+Ω₀ = V/r0. Wheel–rail forces come from a compiled contact element of one wheelset (the
+``contact_fn`` argument, :func:`railregen.vehicle.wheel_rail.wheelset_contact`), driven by the
+vertical and lateral rail irregularity and the curvature and cant at the wheelset.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from railregen.config.full_vehicle import FullVehicleConfig
+from railregen.damper import layout as L
+from railregen.damper.kernel import damper_eval
+from railregen.vehicle.vertical import rail_input, sparse_rows
+
+GRAVITY = 9.81
+BODIES = ("carbody", "bogie1", "bogie2", "wheelset1", "wheelset2", "wheelset3", "wheelset4")
+BODY_DOFS = ("lateral", "bounce", "roll", "pitch", "yaw")
+WHEELSET_DOFS = ("lateral", "bounce", "roll", "yaw", "spin")
+DOF_NAMES = tuple(f"{b}_{d}" for b in BODIES[:3] for d in BODY_DOFS) + tuple(
+    f"{b}_{d}" for b in BODIES[3:] for d in WHEELSET_DOFS)
+NDOF = len(DOF_NAMES)
+N_BODIES = len(BODIES)
+SIDES = ((1.0, "left"), (-1.0, "right"))
+N_POW = L.POWER_LAST - L.POWER_FIRST + 1
+N_FORCES = 6
+"""Wheelset contact force vector: Fx, Fy, Fz, Mx, My, Mz (track frame, about the centre)."""
+N_POINTS = 4
+"""Contact points per wheelset: left tread, right tread, left flange, right flange."""
+TRACK_BASE = 1.5
+"""Distance between rail contact points used to turn cant into an angle [m] (track.geometry)."""
+
+
+def dof(name: str) -> int:
+    """Index of a DoF by name (``"bogie1_yaw"``)."""
+    return DOF_NAMES.index(name)
+
+
+def body_dof(body: int, what: str) -> int:
+    """Index of DoF ``what`` (``lateral``, ``bounce``, ``roll``, ``pitch``, ``yaw``, ``spin``)
+    of body ``body`` (0 carbody, 1–2 bogies, 3–6 wheelsets); -1 where the body has none."""
+    names = BODY_DOFS if body < 3 else WHEELSET_DOFS
+    return 5 * body + names.index(what) if what in names else -1
+
+
+def point_rows(body: int, xp: float, yp: float, e: float) -> np.ndarray:
+    """Rows (3, NDOF) giving the displacement (Δx, Δy, Δz) of a body point (module equations).
+
+    ``xp``, ``yp``: longitudinal and lateral position from the body's CG [m]; ``e`` its height
+    above the CG [m].
+    """
+    g = np.zeros((3, NDOF))
+    y, z, phi = body_dof(body, "lateral"), body_dof(body, "bounce"), body_dof(body, "roll")
+    psi, beta = body_dof(body, "yaw"), body_dof(body, "pitch")
+    g[0, psi] = -yp
+    g[1, y] = 1.0
+    g[1, psi] = xp
+    g[1, phi] = -e
+    g[2, z] = 1.0
+    g[2, phi] = yp
+    if beta >= 0:
+        g[2, beta] = xp
+    return g
+
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True)
+class FullGeometry:
+    """Kinematic matrices, masses and static loads of the 3-D model (pure data)."""
+
+    mass: np.ndarray              # (NDOF,) diagonal mass / inertia
+    body_mass: np.ndarray         # (7,) mass of each body [kg]
+    body_yaw_inertia: np.ndarray  # (7,)
+    body_offsets: np.ndarray      # (7,) station of each body ahead of the carbody centre [m]
+    spring_G: np.ndarray          # (n_s, NDOF) linear elements (springs, anti-roll bars, rods)
+    spring_k: np.ndarray          # (n_s,) stiffness [N/m or N·m/rad]
+    spring_static: np.ndarray     # (n_s,) static tension force (negative: compression)
+    spring_names: tuple[str, ...]
+    damper_G: np.ndarray          # (18, NDOF): 8 primary, 4 secondary vertical, 2 lateral, 4 yaw
+    damper_names: tuple[str, ...]
+    bump_G: np.ndarray            # (2, NDOF) lateral bump stops
+    bump_clearance: float
+    bump_stiffness: float
+    wheelset_offsets: np.ndarray  # (4,)
+    bogie_offsets: np.ndarray     # (2,)
+    wheel_load_static: np.ndarray  # (8,) static vertical wheel load [N], (wheelset, left/right)
+    wheelset_load_static: np.ndarray  # (4,) total static vertical load on each wheelset [N]
+    dof_names: tuple[str, ...] = DOF_NAMES
+
+    @property
+    def n_q(self) -> int:
+        return NDOF
+
+
+def build_full_geometry(v: FullVehicleConfig) -> FullGeometry:
+    """Assemble the kinematic matrices of every element from a 3-D vehicle configuration.
+
+    Element rows are ``upper point − lower point`` (:func:`point_rows`) along x, y or z. The
+    8 primary and 4 secondary vertical springs and dampers are the rows of
+    :func:`railregen.vehicle.vertical.build_geometry` (same spans, same order, same static
+    loads), so the vertical responses of both models compare.
+    """
+    lc, lt = v.half_bogie_distance, v.half_wheelbase
+    xb = np.array([lc, -lc])
+    xw = np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+    offsets = np.concatenate([[0.0], xb, xw])
+    hc, hb, hw = v.carbody_cg_height, v.bogie_cg_height, v.wheel_radius
+    mass = np.zeros(NDOF)
+    mass[0:5] = (v.carbody_mass, v.carbody_mass, v.carbody_roll_inertia,
+                 v.carbody_pitch_inertia, v.carbody_yaw_inertia)
+    for i in range(2):
+        mass[5 + 5 * i:10 + 5 * i] = (v.bogie_mass, v.bogie_mass, v.bogie_roll_inertia,
+                                      v.bogie_pitch_inertia, v.bogie_yaw_inertia)
+    for j in range(4):
+        mass[15 + 5 * j:20 + 5 * j] = (v.wheelset_mass, v.wheelset_mass,
+                                       v.wheelset_roll_inertia, v.wheelset_yaw_inertia,
+                                       v.wheelset_spin_inertia)
+    body_mass = np.array([v.carbody_mass] + [v.bogie_mass] * 2 + [v.wheelset_mass] * 4)
+    body_iz = np.array([v.carbody_yaw_inertia] + [v.bogie_yaw_inertia] * 2
+                       + [v.wheelset_yaw_inertia] * 4)
+
+    def row(axis, upper, lower):
+        (ba, xa, ya, ea), (bb, xb_, yb, eb) = upper, lower
+        return point_rows(ba, xa, ya, ea)[_AXIS[axis]] - point_rows(bb, xb_, yb, eb)[_AXIS[axis]]
+
+    def primary(j, s, half_span, height):
+        i = j // 2
+        return ((1 + i, xw[j] - xb[i], s * half_span, height - hb),
+                (3 + j, 0.0, s * half_span, height - hw))
+
+    def secondary(i, s, half_span, h_upper, h_lower):
+        return ((0, xb[i], s * half_span, h_upper - hc), (1 + i, 0.0, s * half_span, h_lower - hb))
+
+    springs, k, static, snames = [], [], [], []
+    w_c = v.carbody_mass * GRAVITY
+    w_b = v.bogie_mass * GRAVITY
+    w_w = v.wheelset_mass * GRAVITY
+
+    def add(name, g, stiffness, f0=0.0):
+        springs.append(g)
+        k.append(stiffness)
+        static.append(f0)
+        snames.append(name)
+
+    for j in range(4):
+        for s, side in SIDES:
+            add(f"primary_vertical.bogie{j // 2 + 1}.axle{j + 1}.{side}",
+                row("z", *primary(j, s, v.primary_spring_half_span, v.primary_height)),
+                v.primary_stiffness, -(w_c + 2 * w_b) / 8)
+    for i in range(2):
+        for s, side in SIDES:
+            add(f"secondary_vertical.bogie{i + 1}.{side}",
+                row("z", *secondary(i, s, v.secondary_spring_half_span, v.secondary_height,
+                                    v.secondary_height)), v.secondary_stiffness, -w_c / 4)
+    for axis, kk, name in (("x", v.primary_longitudinal_stiffness, "longitudinal"),
+                           ("y", v.primary_lateral_stiffness, "lateral")):
+        for j in range(4):
+            for s, side in SIDES:
+                add(f"primary_{name}.bogie{j // 2 + 1}.axle{j + 1}.{side}",
+                    row(axis, *primary(j, s, v.primary_spring_half_span, v.primary_height)), kk)
+    for axis, kk, name in (("x", v.secondary_longitudinal_stiffness, "longitudinal"),
+                           ("y", v.secondary_lateral_stiffness, "lateral")):
+        for i in range(2):
+            for s, side in SIDES:
+                add(f"secondary_{name}.bogie{i + 1}.{side}",
+                    row(axis, *secondary(i, s, v.secondary_spring_half_span, v.secondary_height,
+                                         v.secondary_height)), kk)
+    for i in range(2):
+        g = np.zeros(NDOF)
+        g[body_dof(0, "roll")] = 1.0
+        g[body_dof(1 + i, "roll")] = -1.0
+        add(f"anti_roll_bar.bogie{i + 1}", g, v.anti_roll_stiffness)
+    if v.traction_rod_half_span > 0.0:
+        for i in range(2):
+            for s, side in SIDES:
+                add(f"traction_rod.bogie{i + 1}.{side}",
+                    row("x", *secondary(i, s, v.traction_rod_half_span, v.secondary_height,
+                                        v.secondary_height)), 0.5 * v.traction_rod_stiffness)
+
+    dampers, dnames = [], []
+    for j in range(4):
+        for s, side in SIDES:
+            dampers.append(row("z", *primary(j, s, v.primary_damper_half_span, v.primary_height)))
+            dnames.append(f"primary.bogie{j // 2 + 1}.axle{j + 1}.{side}")
+    for i in range(2):
+        for s, side in SIDES:
+            dampers.append(row("z", *secondary(i, s, v.secondary_damper_half_span,
+                                               v.secondary_height, v.secondary_height)))
+            dnames.append(f"secondary.bogie{i + 1}.{side}")
+    for i in range(2):
+        dampers.append(row("y", *secondary(i, 1.0, 0.0, v.secondary_lateral_damper_height_carbody,
+                                           v.secondary_lateral_damper_height_bogie)))
+        dnames.append(f"secondary_lateral.bogie{i + 1}")
+    for i in range(2):
+        for s, side in SIDES:
+            dampers.append(row("x", *secondary(i, s, v.yaw_damper_half_span, v.secondary_height,
+                                               v.secondary_height)))
+            dnames.append(f"yaw.bogie{i + 1}.{side}")
+    bumps = [row("y", *secondary(i, 1.0, 0.0, v.secondary_height, v.secondary_height))
+             for i in range(2)]
+    q_wheel = (w_c + 2 * w_b + 4 * w_w) / 8
+    return FullGeometry(
+        mass=mass, body_mass=body_mass, body_yaw_inertia=body_iz, body_offsets=offsets,
+        spring_G=np.array(springs), spring_k=np.array(k), spring_static=np.array(static),
+        spring_names=tuple(snames), damper_G=np.array(dampers), damper_names=tuple(dnames),
+        bump_G=np.array(bumps), bump_clearance=float(v.bump_stop_clearance),
+        bump_stiffness=float(v.bump_stop_stiffness), wheelset_offsets=xw, bogie_offsets=xb,
+        wheel_load_static=np.full(8, q_wheel), wheelset_load_static=np.full(4, 2 * q_wheel))
+
+
+def cant_angle(cant, track_base=TRACK_BASE):
+    """Cant angle θ_t = asin(h/G) [rad] of a signed cant h [m] (> 0 raises the right rail)."""
+    return np.arcsin(np.clip(np.asarray(cant, float) / track_base, -1.0, 1.0))
+
+
+def track_frame_offsets(track, s_ref, body_offsets):
+    """Lateral offset, heading and roll of each body's track frame in the carbody's [m, rad].
+
+    For the body at station ``s_ref + x_b``: heading ``ΔΨ = Ψ(s_b) − Ψ(s_ref)`` (exact,
+    :meth:`~railregen.track.geometry.TrackGeometry.heading`), lateral offset
+    ``ΔY = ∫ sin(Ψ(s) − Ψ(s_ref)) ds`` by Simpson's rule (exact to O(ΔΨ³) for the quadratic
+    heading of a clothoid) and cant roll ``Δφ_t = −(θ_t(s_b) − θ_t(s_ref))`` (roll positive left
+    side up; a left-hand curve's cant raises the right rail).
+
+    Parameters
+    ----------
+    track : TrackGeometry or None
+        Designed geometry (None: straight track, all zero).
+    s_ref : numpy.ndarray, shape (n,)
+        Distance of the carbody centre [m].
+    body_offsets : numpy.ndarray, shape (n_b,)
+        Stations ahead of the carbody centre [m].
+
+    Returns
+    -------
+    dy, dpsi, droll : numpy.ndarray, shape (n, n_b)
+    """
+    s_ref = np.asarray(s_ref, float)
+    shape = (s_ref.size, len(body_offsets))
+    if track is None:
+        return np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    x = np.asarray(body_offsets, float)[None, :]
+    s0 = s_ref[:, None]
+    h0 = track.heading(s0)
+    dpsi = track.heading(s0 + x) - h0
+    dmid = track.heading(s0 + 0.5 * x) - h0
+    dy = x / 6.0 * (4.0 * np.sin(dmid) + np.sin(dpsi))
+    droll = -(cant_angle(track.cant(s0 + x)) - cant_angle(track.cant(s0)))
+    return dy, dpsi, droll
+
+
+def track_tables(geom: FullGeometry, track, speed: float, duration: float, dt: float,
+                 s_start: float):
+    """Time tables of the track geometry for the compiled right-hand side.
+
+    Returns ``q_track`` and its rate (n, NDOF): the frame offsets of :func:`track_frame_offsets`
+    placed on each body's lateral, yaw and roll DoF; and ``station`` (n, 7, 3): curvature κ
+    [1/m], cant angle θ_t [rad] and dκ/dt [1/(m·s)] at every body's station.
+    """
+    n = int(math.floor(duration / dt + 1e-9)) + 2
+    t = np.arange(n) * dt
+    s_ref = s_start + speed * t
+    q = np.zeros((n, NDOF))
+    station = np.zeros((n, N_BODIES, 3))
+    if track is not None:
+        dy, dpsi, droll = track_frame_offsets(track, s_ref, geom.body_offsets)
+        for b in range(1, N_BODIES):
+            q[:, body_dof(b, "lateral")] = dy[:, b]
+            q[:, body_dof(b, "yaw")] = dpsi[:, b]
+            q[:, body_dof(b, "roll")] = droll[:, b]
+        s = s_ref[:, None] + geom.body_offsets[None, :]
+        station[:, :, 0] = track.curvature(s)
+        station[:, :, 1] = cant_angle(track.cant(s))
+        station[:, :, 2] = track.curvature_rate(s) * speed
+    rate = np.gradient(q, dt, axis=0) if n > 1 else np.zeros_like(q)
+    return q, rate, station
+
+
+def output_layout(n_dampers: int, n_contact_out: int) -> dict[str, tuple[int, int]]:
+    """Slices of the flat output vector: name → (start, length); damper powers come first
+    (the quadrature block the integrator turns into energies)."""
+    parts = [("damper_power", n_dampers * N_POW), ("damper_outputs", n_dampers * L.NY),
+             ("damper_x", n_dampers), ("damper_v", n_dampers),
+             ("contact", 4 * N_POINTS * n_contact_out), ("wheelset_force", 4 * N_FORCES),
+             ("bump_force", 2), ("acceleration", NDOF)]
+    out, pos = {}, 0
+    for name, n in parts:
+        out[name] = (pos, n)
+        pos += n
+    out["_total"] = (0, pos)
+    return out
+
+
+def kernel_args(geom: FullGeometry, v: FullVehicleConfig, dP, doff, dnz, contact_args,
+                n_contact_out: int, z_static, exc_r, exc_rd, exc_dt, ramp, q_track, q_track_rate,
+                station, track_dt, speed):
+    """The args tuple of the compiled right-hand side (:func:`full_rhs`)."""
+    table = np.column_stack([geom.spring_k, np.zeros(geom.spring_k.size), geom.spring_static])
+    body_idx = np.array([[body_dof(b, "lateral"), body_dof(b, "bounce"), body_dof(b, "yaw")]
+                         for b in range(N_BODIES)], dtype=np.int64)
+    ws = np.array([15 + 5 * j for j in range(4)], dtype=np.int64)
+    gyro = v.wheelset_spin_inertia * speed / v.wheel_radius
+    scratch_f = np.zeros((4, N_FORCES))
+    scratch_o = np.zeros((4, N_POINTS, n_contact_out))
+    bump = np.array([geom.bump_clearance, geom.bump_stiffness])
+    return (geom.mass, *sparse_rows(geom.spring_G), table, *sparse_rows(geom.damper_G),
+            dP, doff, dnz, *sparse_rows(geom.bump_G), bump, geom.body_mass,
+            geom.body_yaw_inertia, body_idx, ws, np.asarray(z_static, float), float(gyro),
+            contact_args, exc_r, exc_rd, float(exc_dt), float(ramp), q_track, q_track_rate,
+            station, float(track_dt), float(speed), scratch_f, scratch_o)
+
+
+@njit(cache=True)
+def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
+    """Linear interpolation of the track tables at time ``t`` into ``qg``, ``qgd``, ``st``."""
+    n = q_track.shape[0]
+    u = t / dt
+    k = int(u)
+    if k > n - 2:
+        k = n - 2
+    if k < 0:
+        k = 0
+    w = u - k
+    if w > 1.0:
+        w = 1.0
+    for i in range(q_track.shape[1]):
+        qg[i] = (1.0 - w) * q_track[k, i] + w * q_track[k + 1, i]
+        qgd[i] = (1.0 - w) * q_rate[k, i] + w * q_rate[k + 1, i]
+    for b in range(station.shape[1]):
+        for c in range(3):
+            st[b, c] = (1.0 - w) * station[k, b, c] + w * station[k + 1, b, c]
+
+
+@njit(cache=True)
+def bump_stop_force(deflection, clearance, stiffness):
+    """Force of a lateral bump stop with free play [N] (tension sign of the element).
+
+    ``F = k·(Δ − c)`` for ``Δ > c``, ``k·(Δ + c)`` for ``Δ < −c``, 0 inside the clearance
+    (linearised table of reference.md §7a).
+    """
+    if deflection > clearance:
+        return stiffness * (deflection - clearance)
+    if deflection < -clearance:
+        return stiffness * (deflection + clearance)
+    return 0.0
+
+
+@njit
+def full_rhs(t, z, args, dz, y, contact_fn):
+    """Right-hand side and outputs of the 3-D vehicle (module equations).
+
+    ``contact_fn`` is the compiled contact element of one wheelset with the signature of
+    :func:`railregen.vehicle.wheel_rail.wheelset_contact`. Not cached on disk (it takes a
+    function argument); :func:`make_full_eval` binds it.
+    """
+    (mass, s_ptr, s_idx, s_val, el, d_ptr, d_idx, d_val, dP, doff, dnz, b_ptr, b_idx, b_val,
+     bump, body_mass, body_iz, body_idx, ws, z_static, gyro, cargs, exc_r, exc_rd, exc_dt,
+     ramp, q_track, q_rate, station, track_dt, speed, sf, so) = args
+    nq = mass.shape[0]
+    nd = d_ptr.shape[0] - 1
+    nco = so.shape[2]
+    q = z[:nq]
+    qd = z[nq:2 * nq]
+    acc = dz[nq:2 * nq]
+    qg = np.empty(nq)
+    qgd = np.empty(nq)
+    st = np.empty((station.shape[1], 3))
+    _track_at(t, track_dt, q_track, q_rate, station, qg, qgd, st)
+    v2 = speed * speed
+    for i in range(nq):
+        acc[i] = 0.0
+    # track-frame inertial and gravity terms
+    for b in range(body_mass.shape[0]):
+        kap = st[b, 0]
+        th = st[b, 1]
+        m = body_mass[b]
+        acc[body_idx[b, 0]] += m * (GRAVITY * np.sin(th) - v2 * kap * np.cos(th))
+        acc[body_idx[b, 1]] -= m * (GRAVITY * np.cos(th) + v2 * kap * np.sin(th))
+        acc[body_idx[b, 2]] -= body_iz[b] * speed * st[b, 2]
+    # linear elements
+    for e in range(s_ptr.shape[0] - 1):
+        delta = 0.0
+        rate = 0.0
+        for k in range(s_ptr[e], s_ptr[e + 1]):
+            delta += s_val[k] * (q[s_idx[k]] + qg[s_idx[k]])
+            rate += s_val[k] * (qd[s_idx[k]] + qgd[s_idx[k]])
+        f = el[e, 2] + el[e, 0] * delta + el[e, 1] * rate
+        for k in range(s_ptr[e], s_ptr[e + 1]):
+            acc[s_idx[k]] -= s_val[k] * f
+    # dampers (any type; Maxwell elements carry their own state)
+    base_out = nd * N_POW
+    for d in range(nd):
+        x = 0.0
+        v = 0.0
+        for k in range(d_ptr[d], d_ptr[d + 1]):
+            x += d_val[k] * (q[d_idx[k]] + qg[d_idx[k]])
+            v += d_val[k] * (qd[d_idx[k]] + qgd[d_idx[k]])
+        o = doff[d]
+        m = dnz[d]
+        yd = y[base_out + d * L.NY:base_out + (d + 1) * L.NY]
+        damper_eval(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
+        f = yd[L.Y_FORCE]
+        for k in range(d_ptr[d], d_ptr[d + 1]):
+            acc[d_idx[k]] -= d_val[k] * f
+        for j in range(N_POW):
+            y[d * N_POW + j] = yd[L.POWER_FIRST + j]
+        y[base_out + nd * L.NY + d] = x
+        y[base_out + nd * L.NY + nd + d] = v
+    cbase = base_out + nd * L.NY + 2 * nd
+    fbase = cbase + 4 * N_POINTS * nco
+    bbase = fbase + 4 * N_FORCES
+    abase = bbase + 2
+    # lateral bump stops
+    for e in range(b_ptr.shape[0] - 1):
+        delta = 0.0
+        for k in range(b_ptr[e], b_ptr[e + 1]):
+            delta += b_val[k] * (q[b_idx[k]] + qg[b_idx[k]])
+        f = bump_stop_force(delta, bump[0], bump[1])
+        for k in range(b_ptr[e], b_ptr[e + 1]):
+            acc[b_idx[k]] -= b_val[k] * f
+        y[bbase + e] = f
+    # wheel-rail contact of each wheelset
+    for j in range(4):
+        w = ws[j]
+        rv_l, rvd_l = rail_input(exc_r, exc_rd, exc_dt, 4 * j, t, ramp)
+        rv_r, rvd_r = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 1, t, ramp)
+        rl_l, rld_l = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 2, t, ramp)
+        rl_r, rld_r = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 3, t, ramp)
+        forces = sf[j]
+        out = so[j]
+        contact_fn(cargs, speed, q[w], q[w + 1] - z_static[j], q[w + 2], q[w + 3], qd[w],
+                   qd[w + 1], qd[w + 2], qd[w + 3], qd[w + 4], rl_l, rl_r, rv_l, rv_r, rld_l,
+                   rld_r, rvd_l, rvd_r, st[3 + j, 0], st[3 + j, 1], forces, out)
+        acc[w] += forces[1]
+        acc[w + 1] += forces[2]
+        acc[w + 2] += forces[3] + gyro * qd[w + 3]
+        acc[w + 3] += forces[5] - gyro * qd[w + 2]
+        acc[w + 4] += forces[4]
+        for i in range(N_FORCES):
+            y[fbase + j * N_FORCES + i] = forces[i]
+        for p in range(N_POINTS):
+            for c in range(nco):
+                y[cbase + (j * N_POINTS + p) * nco + c] = out[p, c]
+    for i in range(nq):
+        dz[i] = qd[i]
+        a_i = acc[i] / mass[i]
+        acc[i] = a_i
+        y[abase + i] = a_i
+
+
+_EVALS: dict = {}
+
+
+def make_full_eval(contact_fn):
+    """The compiled right-hand side ``eval(t, z, args, dz, y)`` bound to a contact element.
+
+    Memoised per contact function; compiled on first call (not cached on disk).
+    """
+    key = id(contact_fn)
+    if key not in _EVALS:
+        @njit
+        def full_eval(t, z, args, dz, y):
+            full_rhs(t, z, args, dz, y, contact_fn)
+
+        _EVALS[key] = (contact_fn, full_eval)
+    return _EVALS[key][1]
+
+
+@njit  # not cached: takes a function argument (see solver.integrators)
+def full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
+    """Forward-difference Jacobian ``∂f/∂z`` of the 3-D model (signature of
+    :func:`railregen.vehicle.vertical.vertical_jacobian`).
+
+    The kinematic rows ``∂q/∂t = q̇`` are filled exactly, the spin-angle columns are zero (no
+    force depends on the spin angle), every other column takes one right-hand-side call.
+    """
+    n = z.shape[0]
+    nq = NDOF
+    for i in range(n):
+        for j in range(n):
+            jac[i, j] = 0.0
+    zp = z.copy()
+    fp = np.empty(n)
+    for j in range(n):
+        if j < nq and j >= 15 and (j - 15) % 5 == 4:
+            continue
+        h = 1.5e-8 * max(abs(z[j]), atol[j])
+        zp[j] = z[j] + h
+        sys_eval(t, zp, args, fp, ytmp)
+        stats[2] += 1
+        for i in range(nq, n):
+            jac[i, j] = (fp[i] - f0[i]) / h
+        zp[j] = z[j]
+    for i in range(nq):
+        jac[i, nq + i] = 1.0
+    stats[3] += 1

@@ -1,0 +1,503 @@
+"""Run the full 3-D vehicle: build the compiled system, static equilibrium, solve, Dataset.
+
+:func:`build_full_system` assembles everything the compiled right-hand side
+(:mod:`railregen.vehicle.full`) needs; :func:`simulate_full` integrates it in chunks (as
+:func:`railregen.vehicle.run.simulate`) and returns every channel as an ``xarray.Dataset``.
+
+For the linearised / stability analysis at a speed, on straight track without irregularity::
+
+    sc = scenario_from_dict({"model": "full", "curve": "straight", "irregularity_scale": 0,
+                             "speed_kmh": 300})
+    s = build_full_system(sc)   # s["eval"](t, z, s["args"], dz, y); s["z0"]: static equilibrium
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq
+
+from railregen import __version__
+from railregen.config.damper import to_params
+from railregen.config.scenario import Scenario
+from railregen.damper import layout as L
+from railregen.damper.kernel import initial_state, n_states, state_scales
+from railregen.errors import RailregenInputError
+from railregen.solver.explicit import integrate_explicit
+from railregen.solver.integrators import integrate_blocks
+from railregen.track.geometry import uncompensated_lateral_acceleration
+from railregen.vehicle.full import (
+    BODIES,
+    DOF_NAMES,
+    N_FORCES,
+    N_POINTS,
+    N_POW,
+    NDOF,
+    build_full_geometry,
+    full_jacobian,
+    kernel_args,
+    make_full_eval,
+    output_layout,
+    track_tables,
+)
+
+TRACK_TABLE_DT = 0.01
+"""Time step of the track-geometry tables [s] (curvature and cant are piecewise linear in
+distance; 0.01 s is ≤ 1 m at 350 km/h, far below the shortest transition)."""
+
+EXPLICIT_MAX_STEP = 1.25e-3
+"""Largest Dormand–Prince step in the full model [s]. The lightly damped wheelset bounce on
+the Hertz contact (≈ 1 150 rad/s) sits at h·|λ| ≈ 2.3 with the vertical model's 2 ms, where
+the step-size control lets a round-off perturbation grow to the tolerance level (measured: the
+still vehicle's wheelset bounce grows from 1e-16 m to 1e-7 m in 0.8 s, 0.4 m/s²; also at
+1.6 ms); at 1.3 ms and below it stays at round-off (2e-11 m/s² after 4 s)."""
+
+CHUNK_S = 1.0
+"""Simulated time per call of the compiled integrator [s]; progress is reported in between."""
+
+RAIL_SIGNALS_PER_WHEELSET = ("left_vertical", "right_vertical", "left_lateral", "right_lateral")
+"""Order of the four rail inputs of each wheelset in the excitation arrays."""
+
+
+def default_contact(sc: Scenario, v, contact_constant: float | None = None):
+    """``(contact_fn, contact_args, n_outputs, output_names)`` of the wheel–rail element.
+
+    :func:`railregen.vehicle.wheel_rail.wheelset_contact` with S1002 / 60E1 at 1:40, the
+    scenario's creep law and friction, and the vehicle's wheel radius.
+    """
+    from railregen.vehicle import wheel_rail as wr
+
+    args = wr.wheel_rail_args(law=sc.creep_law, mu=sc.friction, wheel_radius=v.wheel_radius,
+                              contact_constant=contact_constant)
+    return wr.wheelset_contact, args, wr.N_CONTACT_OUT, tuple(wr.CONTACT_OUTPUTS)
+
+
+def _excitation(sc: Scenario, geom, rate: float, speed: float):
+    """Rail vertical and lateral irregularity at every wheelset on a uniform time grid.
+
+    Rows ``4·j + k``: wheelset j, signal k of :data:`RAIL_SIGNALS_PER_WHEELSET`. A spectrum
+    is synthesised with all four components (:func:`railregen.track.irregularity.
+    synthesise_irregularity`); a measured CSV is cut and resampled as for the vertical model
+    (:func:`railregen.vehicle.run.measured_irregularity`), with its lateral columns where it
+    has them (a missing rail is zero). Scaled by
+    ``sc.irregularity_scale`` (0: smooth track, no synthesis).
+    """
+    from railregen.track.excitation import wheel_excitation
+    from railregen.track.irregularity import synthesise_irregularity
+    from railregen.track.speed import SpeedProfile
+    from railregen.vehicle.run import measured_irregularity
+
+    span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
+    total = sc.run_in + sc.length
+    if sc.length <= span:
+        raise RailregenInputError(
+            f"length = {sc.length:g} m: the evaluated track must be longer than the vehicle's "
+            f"wheel span (allowed range ({span:g}, 200000] m)")
+    duration = total / speed
+    if sc.irregularity_scale == 0.0:
+        r = np.zeros((16, 2))
+        return r, r.copy(), duration, duration
+    if sc.measured_track() is not None:
+        irr = measured_irregularity(sc, span)
+    else:
+        irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
+    exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
+                           duration=duration)
+    n = exc.time.size
+    r = np.empty((16, n))
+    rd = np.empty_like(r)
+    for j in range(4):
+        for k, name in enumerate(RAIL_SIGNALS_PER_WHEELSET):
+            r[4 * j + k] = exc.displacement[name][j]
+            rd[4 * j + k] = exc.velocity[name][j]
+    dt = 1.0 / rate
+    return sc.irregularity_scale * r, sc.irregularity_scale * rd, dt, duration
+
+
+def static_penetration(contact_fn, contact_args, n_out: int, speed: float, load: float) -> float:
+    """Static approach ``z_s`` [m] at which the centred wheelset carries ``load`` [N].
+
+    Solves ``F_z(z = −z_s) = load`` (Brent) with the contact element itself, so that the wheel
+    loads at rest equal the weights exactly (to 1e-12 relative).
+    """
+    forces = np.zeros(N_FORCES)
+
+    def fz(zs):
+        out = np.zeros((N_POINTS, n_out))
+        contact_fn(contact_args, speed, 0.0, -zs, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, forces, out)
+        return forces[2] - load
+
+    hi = 1e-4
+    while fz(hi) < 0.0:
+        hi *= 2.0
+        if hi > 0.05:
+            raise RuntimeError("static penetration: the contact carries no load")
+    return brentq(fz, 0.0, hi, xtol=1e-15, rtol=1e-14)
+
+
+def build_full_system(sc: Scenario, contact=None, contact_constant: float | None = None) -> dict:
+    """Everything the compiled 3-D right-hand side needs, plus bookkeeping for the results.
+
+    Parameters
+    ----------
+    sc : Scenario
+        With ``model = "full"`` (the vehicle, dampers, speed, curve, creep law, friction and
+        irregularity of the run). For a linear analysis at one speed on straight track without
+        irregularity use ``curve = "straight"``, ``irregularity_scale = 0`` and the speed.
+    contact : tuple, optional
+        ``(contact_fn, contact_args, n_outputs, output_names)`` replacing the wheel–rail element
+        of :func:`default_contact` (tests).
+    contact_constant : float, optional
+        Hertz constant G [m/N^(2/3)] forced on every contact (the vertical model's
+        ``vehicle.contact_constant``); default from the profile curvatures.
+
+    Returns
+    -------
+    dict
+        ``eval`` (compiled ``eval(t, z, args, dz, y)``), ``args``, ``z0`` (static equilibrium,
+        :func:`static_equilibrium`), ``n_head`` (mechanical states 2·35), ``ny``, ``dof_names``,
+        ``speed`` [m/s], ``jacobian``, ``geometry``, ``vehicle``, ``configs`` (damper configs),
+        ``damper_offsets``, ``damper_sizes``, ``atol_scale``, ``duration``, ``run_in_time``,
+        ``layout``, ``contact_outputs``, ``z_static``, ``track``.
+    """
+    if sc.model != "full":
+        raise RailregenInputError(f"model = {sc.model!r}: build_full_system needs model = 'full'")
+    if sc.resolved_track_layer() is not None:
+        raise RailregenInputError(
+            f"track_model = {sc.track_model!r}: the full model runs on the rigid track only "
+            f"(allowed: rigid)")
+    v = sc.resolved_full_vehicle()
+    primary, secondary = sc.resolved_dampers()
+    geom = build_full_geometry(v)
+    speed = sc.speed_kmh / 3.6
+    configs = ([primary] * 8 + [secondary] * 4 + [v.secondary_lateral_damper()] * 2
+               + [v.yaw_damper()] * 4)
+    dP = np.array([to_params(c) for c in configs])
+    nz = np.array([n_states(p) for p in dP], dtype=np.int64)
+    n_head = 2 * NDOF
+    off = (n_head + np.concatenate([[0], np.cumsum(nz)[:-1]])).astype(np.int64)
+    z0 = np.zeros(n_head + int(nz.sum()))
+    pos_scale = np.full(NDOF, 1e-3)
+    pos_scale[[15 + 5 * j + 4 for j in range(4)]] = 1e3   # spin angle: not error-controlled
+    scales = [pos_scale, np.full(NDOF, 1e-2)]
+    for d, p in enumerate(dP):
+        z0[off[d]:off[d] + nz[d]] = initial_state(p, 0.0)
+        scales.append(state_scales(p))
+    if contact is None:
+        contact = default_contact(sc, v, contact_constant)
+    contact_fn, contact_args, n_out, out_names = contact
+    r, rd, dt, duration = _excitation(sc, geom, sc.solver.excitation_rate, speed)
+    if sc.irregularity_scale == 0.0:
+        dt = duration
+    ramp = sc.run_in / speed
+    track = None if sc.curve == "straight" else sc.resolved_curve()
+    s_start = -float(geom.wheelset_offsets.min())
+    q_track, q_rate, station = track_tables(geom, track, speed, duration, TRACK_TABLE_DT,
+                                            s_start)
+    zs = static_penetration(contact_fn, contact_args, n_out, speed,
+                            float(geom.wheelset_load_static[0]))
+    z_static = np.full(4, zs)
+    args = kernel_args(geom, v, dP, off, nz, contact_args, n_out, z_static, r, rd, dt, ramp,
+                       q_track, q_rate, station, TRACK_TABLE_DT, speed)
+    lay = output_layout(len(configs), n_out)
+    sysd = {"eval": make_full_eval(contact_fn), "args": args, "z0": z0, "n_head": n_head,
+            "ny": lay["_total"][1], "dof_names": DOF_NAMES, "speed": speed,
+            "jacobian": full_jacobian, "geometry": geom, "vehicle": v, "configs": configs,
+            "damper_params": dP, "damper_offsets": off, "damper_sizes": nz,
+            "atol_scale": np.concatenate(scales), "duration": duration, "run_in_time": ramp,
+            "layout": lay, "contact_outputs": out_names, "z_static": z_static, "track": track,
+            "s_start": s_start}
+    sysd["z0"] = static_equilibrium(sysd)
+    return sysd
+
+
+def accelerations(sysd: dict, z: np.ndarray, t: float = 0.0) -> np.ndarray:
+    """State derivative ``dz/dt`` of the compiled system at ``(t, z)``."""
+    dz = np.zeros(z.size)
+    y = np.zeros(sysd["ny"])
+    sysd["eval"](t, np.ascontiguousarray(z, float), sysd["args"], dz, y)
+    return dz
+
+
+def static_equilibrium(sysd: dict, tol: float = 1e-9, max_iter: int = 20) -> np.ndarray:
+    """Static equilibrium at t = 0 by Newton's method on the accelerations.
+
+    Unknowns: the 31 positions (all DoFs but the spin angles) and the 4 spin-deviation rates
+    (steady rolling); equations: the 35 accelerations = 0. Series-stiffness damper elements
+    are kept relaxed (element state = its extension). On straight, smooth track with the
+    springs' static preloads and the static contact approach of :func:`static_penetration`
+    the start ``q = 0`` already is the equilibrium (residual ~1e-12 m/s²), which this checks.
+    """
+    z = sysd["z0"].copy()
+    nq = NDOF
+    spin = [15 + 5 * j + 4 for j in range(4)]
+    unknown = [i for i in range(nq) if i not in spin] + [nq + i for i in spin]
+    geom = sysd["geometry"]
+    dG = geom.damper_G
+    maxwell = [d for d, p in enumerate(sysd["damper_params"])
+               if int(p[L.KIND]) != L.REGENERATIVE and p[L.K_SERIES] > 0.0]
+
+    def relax(zz):
+        x = dG @ zz[:nq]
+        for d in maxwell:
+            zz[sysd["damper_offsets"][d]] = x[d]
+        return zz
+
+    def residual(zz):
+        return accelerations(sysd, relax(zz))[nq:2 * nq]
+
+    res = residual(z)
+    for _ in range(max_iter):
+        if np.max(np.abs(res)) < tol:
+            break
+        jac = np.empty((nq, len(unknown)))
+        for c, i in enumerate(unknown):
+            h = 1e-7 if i < nq else 1e-5
+            zp = z.copy()
+            zp[i] += h
+            jac[:, c] = (residual(zp) - res) / h
+        step = np.linalg.lstsq(jac, -res, rcond=None)[0]
+        z[unknown] += step
+        res = residual(z)
+    return relax(z)
+
+
+def solver_method(sc: Scenario, sysd: dict) -> str:
+    """``"dopri5"`` for conventional dampers, ``"tr-bdf2"`` with a regenerative one (as
+    :func:`railregen.vehicle.run.solver_method`), or the scenario's choice."""
+    if sc.solver.method != "auto":
+        return sc.solver.method
+    kinds = {int(p[L.KIND]) for p in sysd["damper_params"]}
+    return "tr-bdf2" if L.REGENERATIVE in kinds else "dopri5"
+
+
+def integrate_full(sc: Scenario, sysd: dict, t_out: np.ndarray, z0: np.ndarray | None = None,
+                   progress: Callable[[float, float], None] | None = None):
+    """Integrate over ``t_out`` in chunks of :data:`CHUNK_S` (as ``run._integrate``).
+
+    Returns ``Z, Y, E, stats`` (states, outputs, integrated damper powers, solver counters).
+    """
+    method = solver_method(sc, sysd)
+    nd = len(sysd["configs"])
+    n_power = nd * N_POW
+    ny = sysd["ny"]
+    per = max(int(round(CHUNK_S * sc.solver.sample_rate)), 1)
+    z = sysd["z0"] if z0 is None else np.asarray(z0, float)
+    atol = sysd["atol_scale"] * sc.solver.rtol
+    parts_z, parts_y, parts_e = [], [], []
+    stats = np.zeros(6, dtype=np.int64)
+    e0 = np.zeros(n_power)
+    k = 0
+    while k < t_out.size - 1:
+        chunk = t_out[k:min(k + per, t_out.size - 1) + 1]
+        if method == "dopri5":
+            Z, Y, E, st = integrate_explicit(sysd["eval"], sysd["args"], z, chunk, ny, 0,
+                                             n_power - 1, sc.solver.rtol, atol,
+                                             min(sc.solver.max_step, EXPLICIT_MAX_STEP),
+                                             50_000_000)
+        else:
+            Z, Y, E, st = integrate_blocks(
+                sysd["eval"], sysd["jacobian"], sysd["args"], z, chunk, ny, 0, n_power - 1,
+                sc.solver.rtol, atol, sc.solver.max_step, 0, 50_000_000, sysd["n_head"],
+                sysd["damper_offsets"], sysd["damper_sizes"])
+        stats[:5] += st[:5]
+        if st[5]:
+            raise RuntimeError(f"full vehicle integration gave up after {stats[0]} steps "
+                               f"at t = {chunk[Z.shape[0] - 1]:.4f} s")
+        first = 0 if k == 0 else 1
+        parts_z.append(Z[first:])
+        parts_y.append(Y[first:])
+        parts_e.append(E[first:] + e0)
+        e0 = e0 + E[-1]
+        z = Z[-1].copy()
+        k += chunk.size - 1
+        if progress is not None:
+            progress(float(t_out[k]), float(t_out[-1]))
+    return np.concatenate(parts_z), np.concatenate(parts_y), np.concatenate(parts_e), stats
+
+
+STANDARD_DAMPER_OUTPUTS = ("force", "p_cap", "p_rod", "p_line", "p_accumulator", "omega",
+                           "current", "voltage_load", "power_in", "power_out")
+STANDARD_DAMPER_ENERGIES = ("power_in", "power_out")
+WHEELS = tuple(f"wheelset{j + 1}.{side}" for j in range(4) for side in ("left", "right"))
+POINTS = ("left_tread", "right_tread", "left_flange", "right_flange")
+
+
+def wheel_forces(contact: np.ndarray, names: tuple[str, ...]):
+    """Vertical load Q and lateral force Y of the rail on each wheel, track frame [N].
+
+    Per contact point the force on the wheel is ``N·e_n + F_y·e_t`` with
+    ``e_t = (0, cos γ, σ sin γ)``, ``e_n = (0, −σ sin γ, cos γ)`` (σ = +1 left, −1 right;
+    :mod:`railregen.vehicle.wheel_rail`); tread and flange of a wheel are summed.
+
+    Parameters
+    ----------
+    contact : numpy.ndarray, shape (n_time, 4, N_POINTS, n_out)
+    names : tuple of str
+        Output names (``CONTACT_OUTPUTS``).
+
+    Returns
+    -------
+    q, y : numpy.ndarray, shape (n_time, 8)
+        Wheel order ``wheelset1.left, wheelset1.right, …`` (Y positive to the left).
+    """
+    n = contact[..., names.index("normal_force")]
+    fy = contact[..., names.index("creep_force_lat")]
+    gam = contact[..., names.index("contact_angle")]
+    sigma = np.array([1.0, -1.0, 1.0, -1.0])
+    fz_p = n * np.cos(gam) + fy * sigma * np.sin(gam)
+    fy_p = -sigma * n * np.sin(gam) + fy * np.cos(gam)
+    q = np.stack([fz_p[..., 0] + fz_p[..., 2], fz_p[..., 1] + fz_p[..., 3]], axis=-1)
+    y = np.stack([fy_p[..., 0] + fy_p[..., 2], fy_p[..., 1] + fy_p[..., 3]], axis=-1)
+    return q.reshape(q.shape[0], 8), y.reshape(y.shape[0], 8)
+
+
+def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None = None,
+                  contact=None, contact_constant: float | None = None) -> xr.Dataset:
+    """Simulate a scenario with the 3-D model; return all channels on the output grid.
+
+    Same names as :func:`railregen.vehicle.run.simulate` where the quantity is the same
+    (``q``, ``qdot``, ``qddot`` over ``dof``; ``carbody_acceleration_<centre|pivot1|pivot2>``
+    vertical; the damper channels; ``wheel_load``), plus the lateral and longitudinal carbody
+    floor accelerations, the per-contact outputs ``contact_<name>`` (time, wheelset, point),
+    the wheelset contact forces, Y, Y/Q, ΔQ/Q, Tγ per wheel and the uncompensated lateral
+    acceleration.
+    """
+    sysd = build_full_system(sc, contact, contact_constant)
+    geom = sysd["geometry"]
+    v = sysd["vehicle"]
+    nd = len(sysd["configs"])
+    lay = sysd["layout"]
+    fs = sc.solver.sample_rate
+    t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
+    start = _time.perf_counter()
+    Z, Y, E, stats = integrate_full(sc, sysd, t_out, progress=progress)
+    wall = _time.perf_counter() - start
+    speed = sysd["speed"]
+    ds = xr.Dataset(coords={"time": ("time", t_out, {"units": "s"}),
+                            "distance": ("time", t_out * speed, {"units": "m"}),
+                            "dof": ("dof", list(DOF_NAMES)),
+                            "damper": ("damper", list(geom.damper_names)),
+                            "contact": ("contact", list(WHEELS)),
+                            "wheelset": ("wheelset", [f"wheelset{j + 1}" for j in range(4)]),
+                            "point": ("point", list(POINTS)),
+                            "force_component": ("force_component",
+                                                ["F_x", "F_y", "F_z", "M_x", "M_y", "M_z"])})
+    ds["q"] = (("time", "dof"), Z[:, :NDOF].copy(), {"long_name": "displacement (m or rad)"})
+    ds["qdot"] = (("time", "dof"), Z[:, NDOF:2 * NDOF].copy(), {"long_name": "velocity"})
+    a0, _ = lay["acceleration"]
+    acc = Y[:, a0:a0 + NDOF].copy()
+    ds["qddot"] = (("time", "dof"), acc, {"long_name": "acceleration"})
+    _carbody_floor(ds, Z, acc, geom, v, sysd, t_out)
+    x0, _ = lay["damper_x"]
+    v0, _ = lay["damper_v"]
+    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
+    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
+    o0, _ = lay["damper_outputs"]
+    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
+    full = sc.outputs == "full"
+    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
+        if full or name in STANDARD_DAMPER_OUTPUTS:
+            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
+                                    {"units": unit, "long_name": desc})
+    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
+    for j in range(N_POW):
+        name = L.OUTPUTS[L.POWER_FIRST + j][0]
+        if full or name in STANDARD_DAMPER_ENERGIES:
+            ds[f"damper_energy_{name}"] = (("time", "damper"), epow[:, :, j].copy(),
+                                           {"units": "J"})
+    _contact_variables(ds, Y, lay, sysd, geom)
+    ds.attrs.update({
+        "railregen_version": __version__,
+        "config": sc.model_dump_json(),
+        "model": "full",
+        "evaluation_start_s": float(sysd["run_in_time"]),
+        "speed_m_s": speed,
+        "damper_types": [c.name for c in sysd["configs"]],
+        "creep_law": sc.creep_law, "friction": sc.friction, "curve": sc.curve,
+        "solver_method": solver_method(sc, sysd), "solver_steps": int(stats[0]),
+        "solver_rejected_steps": int(stats[1]),
+        "solver_rhs_evaluations": int(stats[2]), "solver_jacobians": int(stats[3]),
+        "solver_newton_failures": int(stats[4]), "wall_time_s": wall,
+        "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
+        "outputs": sc.outputs, "track_model": "rigid",
+        "static_contact_approach_m": float(sysd["z_static"][0]),
+    })
+    return ds
+
+
+def _carbody_floor(ds, Z, acc, geom, v, sysd, t_out) -> None:
+    """Carbody floor accelerations at the centre and above both pivots (EN 12299 positions).
+
+    Vertical ``z̈ + x·β̈`` (the vertical model's ``carbody_acceleration_<pos>``); lateral as a
+    floor accelerometer measures it in the carbody frame,
+    ``ÿ + x·ψ̈ − e·φ̈ + V²κ·cos θ_t − g·sin θ_t + g·φ`` (e: floor height above the carbody CG,
+    φ: carbody roll relative to the track plane); longitudinal ``−e·β̈ + g·β``.
+    """
+    from railregen.vehicle.full import GRAVITY, cant_angle
+
+    e = v.floor_height - v.carbody_cg_height
+    i = {n: DOF_NAMES.index(f"carbody_{n}") for n in ("lateral", "bounce", "roll", "pitch",
+                                                       "yaw")}
+    track = sysd["track"]
+    s = sysd["s_start"] + sysd["speed"] * t_out
+    kap = np.zeros_like(s) if track is None else track.curvature(s)
+    cant = np.zeros_like(s) if track is None else track.cant(s)
+    th = cant_angle(cant)
+    steady = sysd["speed"] ** 2 * kap * np.cos(th) - GRAVITY * np.sin(th)
+    lc = geom.bogie_offsets[0]
+    for label, x in (("centre", 0.0), ("pivot1", lc), ("pivot2", -lc)):
+        ds[f"carbody_acceleration_{label}"] = (
+            "time", acc[:, i["bounce"]] + x * acc[:, i["pitch"]],
+            {"units": "m/s2", "long_name": f"carbody floor vertical acceleration, {label}"})
+        ds[f"carbody_acceleration_y_{label}"] = (
+            "time", acc[:, i["lateral"]] + x * acc[:, i["yaw"]] - e * acc[:, i["roll"]]
+            + steady + GRAVITY * Z[:, i["roll"]],
+            {"units": "m/s2", "long_name": f"carbody floor lateral acceleration, {label}"})
+        ds[f"carbody_acceleration_x_{label}"] = (
+            "time", -e * acc[:, i["pitch"]] + GRAVITY * Z[:, i["pitch"]],
+            {"units": "m/s2", "long_name": f"carbody floor longitudinal acceleration, {label}"})
+    ds["curvature"] = ("time", kap, {"units": "1/m", "long_name": "curvature at the carbody"})
+    ds["cant"] = ("time", cant, {"units": "m", "long_name": "cant at the carbody"})
+    ds["uncompensated_lateral_acceleration"] = (
+        "time", uncompensated_lateral_acceleration(sysd["speed"], kap, cant),
+        {"units": "m/s2", "long_name": "a_q = V^2 kappa - g h / G at the carbody centre"})
+
+
+def _contact_variables(ds, Y, lay, sysd, geom) -> None:
+    """Per-contact outputs, wheelset forces, Q, Y, Y/Q, ΔQ/Q and Tγ per wheel."""
+    names = tuple(sysd["contact_outputs"])
+    n_out = len(names)
+    c0, nc = lay["contact"]
+    contact = Y[:, c0:c0 + nc].reshape(-1, 4, N_POINTS, n_out)
+    for k, name in enumerate(names):
+        ds[f"contact_{name}"] = (("time", "wheelset", "point"), contact[..., k].copy())
+    f0, nf = lay["wheelset_force"]
+    ds["wheelset_contact_force"] = (("time", "wheelset", "force_component"),
+                                    Y[:, f0:f0 + nf].reshape(-1, 4, N_FORCES).copy(),
+                                    {"long_name": "rail forces on the wheelset (N, N*m)"})
+    b0, _ = lay["bump_force"]
+    ds["bump_stop_force"] = (("time", "bogie"), Y[:, b0:b0 + 2].copy(), {"units": "N"})
+    q, y = wheel_forces(contact, names)
+    q0 = geom.wheel_load_static
+    ds["wheel_load"] = (("time", "contact"), q, {"units": "N", "long_name": "Q"})
+    ds["wheel_load_static"] = ("contact", q0, {"units": "N"})
+    ds["wheel_lateral_force"] = (("time", "contact"), y,
+                                 {"units": "N", "long_name": "Y, positive to the left"})
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ds["derailment_quotient"] = (("time", "contact"), np.where(q > 0, y / q, np.nan),
+                                     {"units": "1", "long_name": "Y/Q"})
+    ds["wheel_unloading"] = (("time", "contact"), (q0 - q) / q0,
+                             {"units": "1", "long_name": "dQ/Q"})
+    for key, label in (("t_gamma", "t_gamma"), ("t_gamma_spin", "t_gamma_spin")):
+        if key in names:
+            tg = contact[..., names.index(key)]
+            per_wheel = np.stack([tg[..., 0] + tg[..., 2], tg[..., 1] + tg[..., 3]], axis=-1)
+            ds[f"wheel_{label}"] = (("time", "contact"), per_wheel.reshape(-1, 8),
+                                    {"units": "N", "long_name": "Elkins T-gamma per wheel"})
+    ds.coords["bogie"] = ("bogie", ["bogie1", "bogie2"])
+    ds.attrs["bodies"] = list(BODIES)
