@@ -1,0 +1,101 @@
+"""Full 3-D vehicle benchmark: real-time factor (simulated s / wall s, one core) per creep law.
+
+Issue #5 acceptance 8. CRH380A (3-D preset), linear dampers, 350 km/h, china-hsr, straight
+track, 250 m (50 m run-in). For each creep law (Kalker linear, Shen–Hedrick–Elkins, FASTSIM,
+Polach): the full model's real-time factor, its ratio against the vertical model on the same
+scenario (the vertical model is the cheaper model, so the ratio is below 1), and against scipy
+``solve_ivp`` RK45 — the same Dormand–Prince 5(4) pair as our explicit path, with the same
+rtol, atol and step cap — on the same compiled right-hand side, started from the fast solution's
+state in mid-run, over a shorter window (per simulated second, so the ratio is fair as long as
+the window is statistically like the rest). Then 8 PSRDs with Shen–Hedrick–Elkins (TR-BDF2).
+Every case is run once before it is timed (compilation). Prints figures, asserts nothing.
+Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/full_vehicle.py``.
+"""
+
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import railregen.vehicle.run as run
+from railregen.config.scenario import scenario_from_dict
+from railregen.vehicle.full_run import EXPLICIT_MAX_STEP, build_full_system, integrate_full
+from railregen.vehicle.vertical import N_POW, output_layout
+
+LAWS = ("kalker-linear", "shen-hedrick-elkins", "fastsim", "polach")
+
+
+def scenario(model, law="shen-hedrick-elkins", primary="linear", length=250.0):
+    data = {"model": model, "primary_damper": primary, "length": length, "run_in": 50.0}
+    if model == "full":
+        data.update(creep_law=law, curve="straight")
+    return scenario_from_dict(data)
+
+
+def t_grid(sc, duration):
+    fs = sc.solver.sample_rate
+    return np.arange(int(np.floor(duration * fs)) + 1) / fs
+
+
+def full_rtf(sc):
+    sysd = build_full_system(sc)
+    t_out = t_grid(sc, sysd["duration"])
+    integrate_full(sc, sysd, t_out[:51])  # compile
+    start = time.perf_counter()
+    Z, _, _, stats = integrate_full(sc, sysd, t_out)
+    wall = time.perf_counter() - start
+    return sysd, t_out, Z, stats, t_out[-1] / wall
+
+
+def vertical_rtf(sc):
+    sysd = run.build_system(sc)
+    nd = len(sysd["configs"])
+    ny = output_layout(nd)["_total"][1]
+    t_out = t_grid(sc, sysd["duration"])
+    run._integrate(sc, sysd, t_out[:51], ny, nd * N_POW, None)
+    start = time.perf_counter()
+    run._integrate(sc, sysd, t_out, ny, nd * N_POW, None)
+    return t_out[-1] / (time.perf_counter() - start)
+
+
+def scipy_rk45(sc, sysd, t_out, Z, window):
+    k0 = t_out.size // 2
+    t0, z0 = t_out[k0], Z[k0]
+    dz = np.empty(z0.size)
+    y = np.empty(sysd["ny"])
+    f, args = sysd["eval"], sysd["args"]
+
+    def rhs(t, z):
+        f(t, z, args, dz, y)
+        return dz.copy()
+
+    rhs(t0, z0)
+    start = time.perf_counter()
+    sol = solve_ivp(rhs, (t0, t0 + window), z0, method="RK45", rtol=sc.solver.rtol,
+                    atol=sysd["atol_scale"] * sc.solver.rtol,
+                    max_step=min(sc.solver.max_step, EXPLICIT_MAX_STEP))
+    wall = time.perf_counter() - start
+    if not sol.success:
+        raise RuntimeError(sol.message)
+    return window / wall, sol.t.size / window
+
+
+def main():
+    vert = vertical_rtf(scenario("vertical"))
+    print(f"vertical model, linear dampers: real-time factor {vert:.3g}", flush=True)
+    for law in LAWS:
+        sc = scenario("full", law)
+        sysd, t_out, Z, st, rtf = full_rtf(sc)
+        ref, ref_steps = scipy_rk45(sc, sysd, t_out, Z, 0.2)
+        print(f"full model, {law}: {Z.shape[1]} states, real-time factor {rtf:.3g} "
+              f"({st[0] / t_out[-1]:.0f} steps/s, {st[2] / t_out[-1]:.0f} RHS/s) -> "
+              f"{rtf / vert:.2f}x the vertical model; scipy RK45, same RHS, 0.2 s window: "
+              f"{ref:.3g} ({ref_steps:.0f} steps/s) -> {rtf / ref:.1f}x", flush=True)
+    sc = scenario("full", "shen-hedrick-elkins", "psrd", 60.0)
+    sysd, t_out, Z, st, rtf = full_rtf(sc)
+    print(f"full model, 8 PSRDs, shen-hedrick-elkins: {Z.shape[1]} states, real-time factor "
+          f"{rtf:.3g} ({st[0] / t_out[-1]:.0f} steps/s, {st[4]} Newton failures)", flush=True)
+
+
+if __name__ == "__main__":
+    main()
