@@ -28,16 +28,21 @@ contact", the penetration of the rigid-contact tables). With the wheelset at hei
 the wheel's lateral position relative to its rail ``u_L = y − y_rail,L``,
 ``u_R = −(y − y_rail,R)``, its roll ``φ_L = φ``, ``φ_R = −φ`` and the rail's vertical
 displacement ``z_r``, each of the two roll nodes φ_j around φ_s gives the gap with the rest of
-the roll, ε = φ_s − φ_j, as a translation of the contact region, and the two are blended
-linearly in φ_s::
+the roll, ε = φ_s − φ_j, as a translation of the contact region, and the two are blended with
+the smoothstep weight s = w²(3 − 2w), w = (φ_s − φ_j)/Δφ (C¹ in φ_s)::
 
     gap_j = g_j(u + arm·(cos ε − 1) − z_c·sin ε) + arm·sin ε + z_c·(cos ε − 1)
+    gap = (1 − s)·gap_j + s·gap_j+1
     δ = −(gap + z − z_r)·cos γ  (approach along the normal),   N = (δ/G)^{3/2}, 0 if δ ≤ 0
 
 (to first order the translation is the lever ``arm + tan γ·z_c`` of
 :func:`railregen.contact.geometry.wheel_contacts`; Hertz, reference.md §3b, G from the tabulated
-curvatures or the given ``contact_constant``). ``g`` is interpolated by a cubic Hermite in u
-with its exact slopes, the other columns linearly.
+curvatures or the given ``contact_constant``). Look-ups in u are C¹: ``g`` by a cubic Hermite
+with its exact slopes, the point data (arm, z_c, r, γ, G, a₁, b₁) by the quadratic B-spline of
+the rows (variation diminishing: no overshoot at contact-point jumps), :func:`_bspline_nb`.
+Each node's point data get the first-order roll correction ε·R (:func:`_roll_corrections`), so
+the blend keeps the accuracy of a linear one; the forces are C¹ in y, roll and z (docs,
+"Smoothness").
 
 Kinematics (rigid wheelset, Garg & Dukkipati, *Dynamics of Railway Vehicle Systems* ch. 4; the
 slip velocity of the wheel's material point at the contact relative to the rail, over V). With
@@ -96,7 +101,10 @@ FORCE_NAMES = ("F_x", "F_y", "F_z", "M_x", "M_y", "M_z")
 # table columns, tab[roll node, branch, column, row]; branch 0 tread, then the flange
 (C_GAP, C_SLOPE, C_ARM, C_ZREL, C_RADIUS, C_ANGLE, C_G, C_A1, C_B1, C_YWHEEL,
  C_VALID) = range(11)
-N_COLS = 11
+R_OFF = 9
+"""Column of the roll correction of point column c (C_ARM … C_YWHEEL): its rate with the roll
+at fixed u beyond what the translation of the contact region gives [unit/rad], ``c + R_OFF``."""
+N_COLS = C_YWHEEL + R_OFF + 1
 NO_CONTACT_GAP = 1.0
 """Gap stored where a branch has no point on the rail [m] (never active)."""
 CLEAR_GAP = 2e-3
@@ -232,8 +240,8 @@ def branch_table(pair, u_max, step, splits, young_modulus, poisson_ratio, rolls=
     -------
     tab : numpy.ndarray
         ``(len(rolls), len(splits) + 1, N_COLS, n)``: per roll and branch (tread first) the
-        columns ``C_*``; gaps relative to the centred rigid contact (tread gap 0 at u = 0,
-        zero roll).
+        columns ``C_*`` and the roll corrections of the point columns (``c + R_OFF``); gaps
+        relative to the centred rigid contact (tread gap 0 at u = 0, zero roll).
     u : numpy.ndarray
         The grid [m].
     """
@@ -278,6 +286,11 @@ def branch_table(pair, u_max, step, splits, young_modulus, poisson_ratio, rolls=
                 tb[C_A1, sel] = hz.a
                 tb[C_B1, sel] = hz.b
             _fill_boundary_rows(tb)
+            _fill_rows_off_rail(tb)
+    _roll_corrections(tab, rolls[1] - rolls[0], step)
+    for j in range(tab.shape[0]):
+        for k in range(tab.shape[1]):
+            _fill_rows_off_rail(tab[j, k])      # their roll corrections
     return tab, u, h_c
 
 
@@ -296,20 +309,68 @@ def _fill_boundary_rows(tb):
             tb[c, i] = tb[c, j]
 
 
-def _pair_tables(pair, y_max, step, e, nu):
+def _fill_rows_off_rail(tb):
+    """Rows where the branch does not face the rail (gap NO_CONTACT_GAP, never loaded): point
+    data and roll corrections of the nearest row that faces it, so that the B-spline look-up
+    of a loaded row next to them reads no placeholder."""
+    good = np.nonzero(tb[C_VALID] > -0.5)[0]
+    if good.size == 0:
+        return
+    for i in np.nonzero(tb[C_VALID] < -0.5)[0]:
+        j = good[np.argmin(np.abs(good - i))]
+        for c in _POINT_COLS:
+            tb[c, i] = tb[c, j]
+            tb[c + R_OFF, i] = tb[c + R_OFF, j]
+
+
+def _node_slopes(v):
+    """Central differences per grid step along the last axis (one-sided at the ends): the
+    slope at the nodes of the quadratic B-spline with control values v."""
+    return np.gradient(v, axis=-1)
+
+
+def _roll_corrections(tab, dphi, du):
+    """Roll-correction columns (``c + R_OFF``).
+
+    Node j looked up at the roll φ_j + ε by a translation of the contact region by
+    ``Δu ≈ −z_c·ε`` changes a point column v by ``(dv/du)·(−z_c)·ε``, while the table's own
+    rate at fixed u is ``∂v/∂φ`` (central differences across the roll nodes and along u,
+    :func:`_node_slopes`). The correction ``R = ∂v/∂φ + (dv/du)·z_c`` added as ``ε·R`` makes
+    each node's look-up exact to first order in ε (as the gap is by the envelope theorem), so
+    the C¹ smoothstep blend of two nodes is as accurate as a linear one. Zero where the branch
+    does not face the rail at this or a neighbouring node."""
+    ok = tab[:, :, C_VALID, :] > -0.5                      # (roll, branch, row)
+    near = ok.copy()
+    near[1:] &= ok[:-1]
+    near[:-1] &= ok[1:]
+    for c in _POINT_COLS:
+        v = tab[:, :, c, :]
+        m_phi = np.gradient(v, axis=0) / dphi
+        r = m_phi + _node_slopes(v) / du * tab[:, :, C_ZREL, :]
+        tab[:, :, c + R_OFF, :] = np.where(near, r, 0.0)
+
+
+def roll_nodes(roll_max=12e-3, roll_step=0.5e-3):
+    """Uniform roll grid −roll_max … roll_max (spacing roll_step, through 0) [rad]."""
+    n = int(round(roll_max / roll_step))
+    return np.round(np.arange(-n, n + 1) * roll_step, 12)
+
+
+def _pair_tables(pair, y_max, step, e, nu, rolls=ROLL_NODES):
     splits = branch_splits(pair)
-    tab, u, _ = branch_table(pair, y_max, step, splits, e, nu)
+    tab, u, _ = branch_table(pair, y_max, step, splits, e, nu, rolls)
     return tab, u, tuple(splits)
 
 
 @functools.lru_cache(maxsize=16)
-def _standard_tables(wheel, rail, inclination, gauge, flange_back, radius, e, nu, y_max, step):
+def _standard_tables(wheel, rail, inclination, gauge, flange_back, radius, e, nu, y_max, step,
+                     roll_max=12e-3, roll_step=0.5e-3):
     """Branch tables of standard profiles, cached (a sweep builds the same ones every run)."""
     setup = {"gauge": gauge, "flange_back": flange_back, "nominal_radius": radius,
              "inclination": inclination}
     pair = geo.prepare_pair(standard_profile(wheel, "wheel"), standard_profile(rail, "rail"),
                             setup)
-    tab, u, splits = _pair_tables(pair, y_max, step, e, nu)
+    tab, u, splits = _pair_tables(pair, y_max, step, e, nu, roll_nodes(roll_max, roll_step))
     tab.flags.writeable = False
     return tab, u, splits
 
@@ -332,7 +393,8 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
                     law="shen-hedrick-elkins", mu=0.3, wheel_radius=0.43, young_modulus=2.1e11,
                     poisson_ratio=0.28, y_max=0.012, step=2e-4, contact_constant=None, *,
                     flange_back=1.360, mesh=DEFAULT_MESH, pressure="parabolic", k_a=1.0,
-                    k_s=1.0, spin=True, min_speed=MIN_SPEED, pair=None) -> tuple:
+                    k_s=1.0, spin=True, min_speed=MIN_SPEED, pair=None, roll_max=12e-3,
+                    roll_step=0.5e-3) -> tuple:
     """Build the arguments of :func:`wheelset_contact` (geometry tables, material, creep law).
 
     Parameters
@@ -368,6 +430,9 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
     pair : railregen.contact.geometry.ContactPair, optional
         Placed profiles (e.g. from profile files); overrides wheel, rail, gauge, inclination,
         wheel_radius and flange_back.
+    roll_max, roll_step : float
+        Roll nodes of the tables, −roll_max … roll_max every roll_step [rad] (default
+        :data:`ROLL_NODES`; roll_max in (0, 0.05], roll_step in [1e-5, roll_max]).
 
     Returns
     -------
@@ -386,6 +451,9 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
                                   unit="m/s"))
     y_max = float(check_range("y_max", y_max, 0.0, 0.03, lo_open=True, unit="m"))
     step = float(check_range("step", step, 1e-6, y_max, unit="m"))
+    roll_max = float(check_range("roll_max", roll_max, 0.0, 0.05, lo_open=True, unit="rad"))
+    roll_step = float(check_range("roll_step", roll_step, 1e-5, roll_max, unit="rad"))
+    rolls = roll_nodes(roll_max, roll_step)
     g_const = 0.0
     if contact_constant is not None:
         g_const = float(check_range("contact_constant", contact_constant, 1e-9, 1e-6,
@@ -395,29 +463,35 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
                float(check_range("gauge", gauge, 1.0, 1.7, unit="m")),
                float(check_range("flange_back", flange_back, 0.9, 1.65, unit="m")),
                float(check_range("wheel_radius", wheel_radius, 0.2, 0.7, unit="m")),
-               e, nu, y_max, step)
+               e, nu, y_max, step, roll_max, roll_step)
         tab, u, splits = _standard_tables(*key)
         tab = tab.copy()
     else:
-        tab, u, splits = _pair_tables(pair, y_max, step, e, nu)
-    i0 = u.size // 2
-    j0 = ROLL_NODES.size // 2
+        tab, u, splits = _pair_tables(pair, y_max, step, e, nu, rolls)
     par = np.zeros(N_PAR)
     par[P_U0] = u[0]
     par[P_DU] = step
-    par[P_PHI0] = ROLL_NODES[0]
-    par[P_DPHI] = ROLL_NODES[1] - ROLL_NODES[0]
-    par[P_R0] = tab[j0, 0, C_RADIUS, i0]
+    par[P_PHI0] = rolls[0]
+    par[P_DPHI] = rolls[1] - rolls[0]
+    par[P_R0] = _centred(tab, C_RADIUS)
     par[P_MU] = mu
     par[P_GS] = e / (2.0 * (1.0 + nu))
     par[P_NU] = nu
     par[P_KA] = k_a
     par[P_KS] = k_s
     par[P_VMIN] = min_speed
-    par[P_HALF_SPAN] = tab[j0, 0, C_ARM, i0]
+    par[P_HALF_SPAN] = _centred(tab, C_ARM)
     ipar = np.array([code, nx, ny, pcode, int(bool(spin))], dtype=np.int64)
     gpar = np.array([g_const, *splits])
     return (np.ascontiguousarray(tab), par, ipar, gpar)
+
+
+def _centred(tab, c):
+    """Column c of the tread as the element reads it at u = 0, zero roll (B-spline of the
+    rows −1, 0, +1: (v₋₁ + 6v₀ + v₁)/8)."""
+    j0, i0 = tab.shape[0] // 2, tab.shape[3] // 2
+    v = tab[j0, 0, c]
+    return float((v[i0 - 1] + 6.0 * v[i0] + v[i0 + 1]) / 8.0)
 
 
 def nominal_rolling_radius(args):
@@ -435,9 +509,8 @@ def static_deflection(args, wheel_load):
     vertically on each tread: ``z = −G·(Q/cos γ)^{2/3}/cos γ`` (tread G and γ at u = 0)."""
     q = float(check_range("wheel_load", wheel_load, 0.0, unit="N"))
     tab, par, _, gpar = args
-    j0, i0 = tab.shape[0] // 2, tab.shape[3] // 2
-    g = gpar[0] if gpar[0] > 0.0 else tab[j0, 0, C_G, i0]
-    c = math.cos(tab[j0, 0, C_ANGLE, i0])
+    g = gpar[0] if gpar[0] > 0.0 else _centred(tab, C_G)
+    c = math.cos(_centred(tab, C_ANGLE))
     return -g * (q / c) ** (2.0 / 3.0) / c
 
 
@@ -463,25 +536,49 @@ def _gap_nb(tb, i, t, du):
 
 
 @njit(cache=True)
-def _lin_nb(tb, c, i, t):
-    return tb[c, i] + t * (tb[c, i + 1] - tb[c, i])
+def _bspline_nb(x, n):
+    """Nearest node m (1 … n − 2) of the fractional row index x and the weights of rows m − 1,
+    m, m + 1 of the uniform quadratic B-spline whose control values are the rows (de Boor,
+    *A Practical Guide to Splines*, ch. IX): ``(½ − t)²/2, ¾ − t², (½ + t)²/2``, t = x − m
+    (held in [−½, ½] beyond the table). C¹, variation diminishing (no overshoot, slope at
+    most the largest secant), exact for linear data, error h²·v''/8 elsewhere."""
+    m = min(max(int(math.floor(x + 0.5)), 1), n - 2)
+    t = min(max(x - m, -0.5), 0.5)
+    return m, 0.5 * (0.5 - t) ** 2, 0.75 - t * t, 0.5 * (0.5 + t) ** 2
 
 
 @njit(cache=True)
-def _branch_nb(tb, u, dphi, u0, du, g_const):
-    """One branch of one wheel from its table at one roll node, the remaining roll ``dphi``
-    applied as a translation of the contact region (module docstring).
+def _spl_nb(tb, c, bw):
+    """Column c by the B-spline weights ``bw`` of :func:`_bspline_nb`."""
+    m = bw[0]
+    return bw[1] * tb[c, m - 1] + bw[2] * tb[c, m] + bw[3] * tb[c, m + 1]
 
-    Returns gap, γ, arm, z_c, G, a₁, b₁, r, wheel coordinate.
+
+@njit(cache=True)
+def _col_nb(tb, c, bw, eps):
+    """Point column c of a roll node, ε from it: B-spline value plus the roll correction ε·R
+    (:func:`_roll_corrections`)."""
+    v = _spl_nb(tb, c, bw)
+    if eps != 0.0:
+        v += eps * _spl_nb(tb, c + R_OFF, bw)
+    return v
+
+
+@njit(cache=True)
+def _branch_gap_nb(tb, u, dphi, u0, du):
+    """Gap of one branch of one wheel from its table at one roll node, the remaining roll
+    ``dphi`` applied as a translation of the contact region (module docstring).
+
+    Returns the gap, the cell i and the fraction t of the look-up (for the point data).
     """
     n = tb.shape[1]
     x = (u - u0) / du
     i = min(max(int(math.floor(x)), 0), n - 2)
-    tc = min(max(x - i, 0.0), 1.0)
     lift = 0.0
     if dphi != 0.0:
-        arm0 = _lin_nb(tb, C_ARM, i, tc)
-        zrel0 = _lin_nb(tb, C_ZREL, i, tc)
+        bw = _bspline_nb(x, n)
+        arm0 = _spl_nb(tb, C_ARM, bw)
+        zrel0 = _spl_nb(tb, C_ZREL, bw)
         sp = math.sin(dphi)
         cp = math.cos(dphi)
         u = u + arm0 * (cp - 1.0) - zrel0 * sp
@@ -489,12 +586,34 @@ def _branch_nb(tb, u, dphi, u0, du, g_const):
         x = (u - u0) / du
         i = min(max(int(math.floor(x)), 0), n - 2)
     t = x - i
-    tc = min(max(t, 0.0), 1.0)
-    return (_gap_nb(tb, i, t, du) + lift, _lin_nb(tb, C_ANGLE, i, tc),
-            _lin_nb(tb, C_ARM, i, tc), _lin_nb(tb, C_ZREL, i, tc),
-            g_const if g_const > 0.0 else _lin_nb(tb, C_G, i, tc), _lin_nb(tb, C_A1, i, tc),
-            _lin_nb(tb, C_B1, i, tc), _lin_nb(tb, C_RADIUS, i, tc),
-            _lin_nb(tb, C_YWHEEL, i, tc))
+    return _gap_nb(tb, i, t, du) + lift, i, t
+
+
+@njit(cache=True)
+def _point_nb(tb, x, g_const, eps):
+    """Point data of one branch at the fractional row index x of a roll node, ε from it: γ, G,
+    a₁, b₁, r, arm, z_c, wheel coordinate (:func:`_col_nb`)."""
+    bw = _bspline_nb(x, tb.shape[1])
+    gh = g_const if g_const > 0.0 else _col_nb(tb, C_G, bw, eps)
+    return (_col_nb(tb, C_ANGLE, bw, eps), gh, _col_nb(tb, C_A1, bw, eps),
+            _col_nb(tb, C_B1, bw, eps), _col_nb(tb, C_RADIUS, bw, eps),
+            _col_nb(tb, C_ARM, bw, eps), _col_nb(tb, C_ZREL, bw, eps),
+            _spl_nb(tb, C_YWHEEL, bw))
+
+
+@njit(cache=True)
+def roll_weight(xp, n_phi):
+    """Roll cell j and the C¹ smoothstep weight ``s = w²(3 − 2w)`` of its upper node at the
+    fractional node index ``xp`` (w = xp − j, clipped to [0, 1] beyond the outer nodes).
+
+    ds/dw = 0 at the nodes, so the blend ``(1 − s)·f_j + s·f_{j+1}`` has the slope of the
+    nearer node's own look-up there, continuous in the roll; with each node's look-up exact
+    to first order in its distance ε (translation of the contact region for the gap, envelope
+    theorem; the roll corrections for the point data) the blend is second-order accurate.
+    """
+    j = min(max(int(math.floor(xp)), 0), n_phi - 2)
+    w = min(max(xp - j, 0.0), 1.0)
+    return j, w * w * (3.0 - 2.0 * w)
 
 
 @njit(cache=True)
@@ -503,42 +622,47 @@ def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, ra
     """All contact branches of one wheel; adds to ``forces``, fills the tread row ``side`` and
     the flange row ``side + 2`` of ``out`` (the flange branches summed, see the docs)."""
     tab, par, ipar, gpar = args
-    n_phi = tab.shape[0]
     u = sigma * (y - rail_lat)
     phi_side = sigma * roll
     v_ref = max(speed, par[P_VMIN])
-    # roll: each of the two table nodes around φ_side takes the rest of the roll as a
-    # translation of the contact region, then the two are blended linearly (continuous in φ)
-    xp = (phi_side - par[P_PHI0]) / par[P_DPHI]
-    j = min(max(int(math.floor(xp)), 0), n_phi - 2)
-    w = min(max(xp - j, 0.0), 1.0)
+    u0, du, g_const = par[P_U0], par[P_DU], gpar[0]
+    # roll: each of the two table nodes around φ_side takes the rest of the roll ε as a
+    # translation of the contact region (plus ε·R on the point data), then the two are
+    # blended with the C¹ smoothstep weight (:func:`roll_weight`)
+    j, w = roll_weight((phi_side - par[P_PHI0]) / par[P_DPHI], tab.shape[0])
     d0 = phi_side - (par[P_PHI0] + j * par[P_DPHI])
     d1 = d0 - par[P_DPHI]
     for jj in range(N_CONTACT_OUT):
         out[side, jj] = 0.0
         out[side + 2, jj] = 0.0
     for k in range(tab.shape[1]):
-        g0, gam0, arm0, zc0, gh0, a10, b10, rr0, yw0 = _branch_nb(
-            tab[j, k], u, d0, par[P_U0], par[P_DU], gpar[0])
+        ta = tab[j, k]
+        tb = tab[j + 1, k]
+        g0, i0, t0 = _branch_gap_nb(ta, u, d0, u0, du)
         if g0 + z - rail_vert > CLEAR_GAP:
             continue              # far from contact at both nodes (they differ by < 1 mm)
-        g1, gam1, arm1, zc1, gh1, a11, b11, rr1, yw1 = _branch_nb(
-            tab[j + 1, k], u, d1, par[P_U0], par[P_DU], gpar[0])
+        g1, i1, t1 = _branch_gap_nb(tb, u, d1, u0, du)
         if g0 >= 0.5 * NO_CONTACT_GAP or g1 >= 0.5 * NO_CONTACT_GAP:
             continue
-        gam = gam0 + w * (gam1 - gam0)
+        gap = g0 + w * (g1 - g0) + z - rail_vert
+        if gap >= 0.0:
+            continue
+        pa = _point_nb(ta, i0 + t0, g_const, d0)
+        pb = _point_nb(tb, i1 + t1, g_const, d1)
+        gam = pa[0] + w * (pb[0] - pa[0])
+        gh = pa[1] + w * (pb[1] - pa[1])
+        a1 = pa[2] + w * (pb[2] - pa[2])
+        b1 = pa[3] + w * (pb[3] - pa[3])
+        r = pa[4] + w * (pb[4] - pa[4])
+        yc = sigma * (pa[5] + w * (pb[5] - pa[5]))
+        zc = pa[6] + w * (pb[6] - pa[6])
         sg = math.sin(gam)
         cg = math.cos(gam)
-        delta = -(g0 + w * (g1 - g0) + z - rail_vert) * cg
-        if delta <= 0.0:
-            continue
-        nf = (delta / (gh0 + w * (gh1 - gh0))) ** 1.5
+        delta = -gap * cg
+        nf = (delta / gh) ** 1.5
         c3 = nf ** (1.0 / 3.0)
-        a = (a10 + w * (a11 - a10)) * c3
-        b = (b10 + w * (b11 - b10)) * c3
-        r = rr0 + w * (rr1 - rr0)
-        yc = sigma * (arm0 + w * (arm1 - arm0))
-        zc = zc0 + w * (zc1 - zc0)
+        a = a1 * c3
+        b = b1 * c3
         # slip velocity of the wheel's material point at the contact (module docstring)
         vx = speed - speed * kappa_c * (y + yc) - yawd * yc - omega * r * math.cos(yaw)
         vy = yd - rolld * zc - omega * r * math.sin(yaw) - rail_lat_rate
@@ -578,7 +702,7 @@ def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, ra
             row[O_RADIUS] = r
             row[O_A] = a
             row[O_B] = b
-            row[O_Y] = yw0 + w * (yw1 - yw0)
+            row[O_Y] = pa[7] + w * (pb[7] - pa[7])
         row[O_N] += nf
         row[O_FX] += fx
         row[O_FY] += fy

@@ -74,11 +74,22 @@ def hertz_from_table(r, side, normal_force):
 
 
 def test_centred_wheelset_carries_the_imposed_load_without_lateral_force(rigid, linear):
-    r0 = row(rigid, 0.0)
-    gamma = float(r0.contact_angle_left)
-    hz = hertz_from_table(r0, "left", LOAD)
+    """Centred, z = −δ/cos γ for 70 kN. The element reads the point data through a quadratic
+    B-spline of its rows (docs, "Look-up"): at a row (u = 0) the value is
+    (v₋₁ + 6v₀ + v₁)/8, so the expected γ, r and Hertz data are the rigid table's rows at
+    y = −0.2, 0, +0.2 mm (the element's spacing) with these weights. (Before, the linear
+    look-up was exact on the rows and off by up to h²v''/8 between them: 204 µrad in γ at
+    y = 0.1 mm; the spin and angle tolerances were 10⁻⁶ of that row artefact.)"""
+    rows = [row(rigid, yy) for yy in (-2e-4, 0.0, 2e-4)]
+    wts = (0.125, 0.75, 0.125)
+    gamma = sum(w * float(r.contact_angle_left) for w, r in zip(wts, rows, strict=True))
+    r_0 = sum(w * float(r.rolling_radius_left) for w, r in zip(wts, rows, strict=True))
+    unit = [hertz_from_table(r, "left", 1.0) for r in rows]      # per N^(1/3), G
+    g_h = sum(w * h.contact_constant for w, h in zip(wts, unit, strict=True))
+    a_1 = sum(w * h.a for w, h in zip(wts, unit, strict=True))
+    b_1 = sum(w * h.b for w, h in zip(wts, unit, strict=True))
     # δ = G·N^{2/3} along the normal; the vertical approach is δ/cos γ
-    z = -hz.approach / math.cos(gamma)
+    z = -g_h * LOAD ** (2.0 / 3.0) / math.cos(gamma)
     res = wr.contact_forces(linear, V, z=z)
     n = res["normal_force"]
     assert n[LT] == pytest.approx(LOAD, rel=2e-3)
@@ -88,13 +99,14 @@ def test_centred_wheelset_carries_the_imposed_load_without_lateral_force(rigid, 
     assert f[2] == pytest.approx(2 * LOAD * math.cos(gamma), rel=2e-3)
     assert abs(f[1]) < 1e-6 * LOAD and abs(f[5]) < 1e-6 * LOAD and abs(f[3]) < 1e-6 * LOAD
     assert np.allclose(res["creepage_long"], 0.0, atol=1e-12)
-    assert res["contact_angle"][LT] == pytest.approx(gamma, abs=1e-6)
-    assert res["semi_axis_a"][LT] == pytest.approx(hz.a, rel=2e-3)
-    assert res["semi_axis_b"][LT] == pytest.approx(hz.b, rel=2e-3)
+    # 1e-5: the rigid rows at ±0.2 mm have the wheelset's roll (6.6 µrad), the element's none
+    assert res["contact_angle"][LT] == pytest.approx(gamma, abs=1e-5)
+    assert res["semi_axis_a"][LT] == pytest.approx(a_1 * LOAD ** (1 / 3), rel=2e-3)
+    assert res["semi_axis_b"][LT] == pytest.approx(b_1 * LOAD ** (1 / 3), rel=2e-3)
     # spin of a coned wheel: φ = ∓sin γ/r0 (left −, right +)
-    r_0 = float(r0.rolling_radius_left)
-    assert res["creepage_spin"][LT] == pytest.approx(-math.sin(gamma) / r_0, rel=1e-6)
-    assert res["creepage_spin"][RT] == pytest.approx(math.sin(gamma) / r_0, rel=1e-6)
+    assert res["creepage_spin"][LT] == pytest.approx(-math.sin(gamma) / r_0, rel=1e-3)
+    assert res["creepage_spin"][RT] == pytest.approx(math.sin(gamma) / r_0, rel=1e-3)
+    assert wr.nominal_rolling_radius(linear) == pytest.approx(r_0, abs=1e-7)
     assert wr.static_deflection(linear, LOAD) == pytest.approx(z, rel=2e-3)
 
 
@@ -514,3 +526,98 @@ def test_kinematic_oscillation_has_klingels_wavelength(rigid, linear):
         amplitude = 0.5 * (y[sel].max() - y[sel].min())
         expected = 2 * math.pi * math.sqrt(e_r0 / conicity_klingel(yw, dr, amplitude))
         assert b - a == pytest.approx(expected, rel=0.01)
+
+
+# --- C¹ smoothness of the table interpolation (lateral and roll) ------------------------------
+
+SMOOTH_STATE = {"yaw": 1e-3, "spin_dev": 0.02}   # creep forces and spin moments present
+SMOOTH_COMPONENTS = [0, 1, 2, 3, 5]               # F_x, F_y, F_z, M_x, M_z
+# (y, roll) at a table row and a roll node, where the old linear look-ups kinked: centred,
+# 3 mm on the tread, 4.6 mm (flange root touching, 6 kN, next to the tread's 62 kN)
+SMOOTH_STATES = [(0.0, 0.0), (3e-3, 0.0), (4.6e-3, 0.5e-3)]
+
+
+def _forces(args, y, z, roll, cross):
+    return wr.contact_forces(args, V, y=y, z=z, roll=roll, rail_vert_l=cross,
+                             rail_vert_r=-cross, **SMOOTH_STATE)["forces"]
+
+
+def loaded_state(args, y, roll):
+    """Height z and cross-level ±c of the rails at which the wheelset at (y, roll) carries
+    2·70 kN with M_x = 0 (both wheels loaded, roll held at a node)."""
+    def resid(p):
+        f = _forces(args, y, p[0] * 1e-6, roll, p[1] * 1e-6)
+        return [(f[2] - 2 * LOAD) / LOAD, f[3] / LOAD]
+
+    p = fsolve(resid, [-60.0, 0.0], xtol=1e-12)
+    assert np.max(np.abs(resid(p))) < 1e-8
+    return p[0] * 1e-6, p[1] * 1e-6
+
+
+def second_difference(args, state, key, h, offset=0.0):
+    """(F(x + h) + F(x − h) − 2F(x))/h² in y or roll about ``state`` (y, roll, z, cross)."""
+    y, roll, z, cross = state
+
+    def at(dx):
+        dx += offset
+        return (_forces(args, y + dx, z, roll, cross) if key == "y"
+                else _forces(args, y, z, roll + dx, cross))
+
+    return (at(h) + at(-h) - 2.0 * at(0.0)) / h ** 2
+
+
+@pytest.fixture(scope="module")
+def fine_tables():
+    """Independent construction of the force curvature: tables 4× finer in u (50 µm) and in
+    the roll (0.125 mrad) than the element's default (0.2 mm, 0.5 mrad)."""
+    return {"y": wr.wheel_rail_args(y_max=6e-3, step=5e-5, roll_max=3e-3),
+            "roll": wr.wheel_rail_args(y_max=6e-3, roll_max=3e-3, roll_step=1.25e-4)}
+
+
+@pytest.mark.parametrize("key", ["y", "roll"])
+@pytest.mark.parametrize("y, roll", SMOOTH_STATES)
+def test_forces_are_c1_in_y_and_roll(fine_tables, key, y, roll):
+    """No kink: the local second difference of F_x, F_y, F_z, M_x, M_z (h = 10 nm / 10 nrad,
+    at a table row and a roll node) is bounded by the curvature of the force on a 4× finer
+    table. That curvature C is the largest second difference of the fine-table force with
+    twice its step, over ±1 default cell around the state. Bound (docs/wheel_rail.md,
+    "Smoothness"): in u the gap's Hermite with exact slopes has |p''| ≤ 3·C, the point
+    data's quadratic B-spline ≤ C, with their products ≤ 6·C; in the roll the smoothstep
+    blend adds
+    s'·Δf'/Δφ + s''·Δf/Δφ² ≤ 6·M (M ≤ 2C the second-order error of a node's look-up), so
+    ≤ 13·C. A kink of slope jump J instead gives J/h (the old linear look-ups: F_z in the
+    roll at the centre J = 2.7·10⁷ N/rad, D2 = 2.7·10¹⁵ against C = 1.2·10¹³ N/rad²)."""
+    coarse = wr.wheel_rail_args()
+    z, cross = loaded_state(coarse, y, roll)
+    state = (y, roll, z, cross)
+    d2 = second_difference(coarse, state, key, 1e-8)[SMOOTH_COMPONENTS]
+    cell, fine_step, factor = (2e-4, 5e-5, 6.0) if key == "y" else (5e-4, 1.25e-4, 13.0)
+    offsets = np.linspace(-cell, cell, 9)
+    curv = np.max([np.abs(second_difference(fine_tables[key], state, key, 2 * fine_step, o))
+                   for o in offsets], axis=0)[SMOOTH_COMPONENTS]
+    # floor for components that are flat here: 10⁻³ of the vertical load per mm² (per mrad²)
+    floor = 1e-3 * 2 * LOAD / (1e-3 ** 2)
+    bound = factor * np.maximum(curv, floor)
+    assert np.all(np.abs(d2) <= bound), (d2, bound)
+
+
+@pytest.fixture(scope="module")
+def step_tables():
+    """The same geometry tabulated every 0.4, 0.2 and 0.1 mm in u."""
+    return [wr.wheel_rail_args(y_max=6e-3, step=s, roll_max=3e-3) for s in (4e-4, 2e-4, 1e-4)]
+
+
+@pytest.mark.parametrize("y, roll", [(1.13e-3, 0.07e-3), (3.07e-3, 0.21e-3),
+                                     (4.53e-3, 0.61e-3)])
+def test_forces_converge_at_second_order_in_the_table_step(step_tables, y, roll):
+    """Richardson: halving the step h of the table in u divides the change of the forces by at
+    least 3 (4 for second order: the B-spline's error h²·v''/8 and the gap Hermite's O(h⁴)),
+    at loaded states between table rows and roll nodes, off the
+    tread's contact jump at 0.23 mm (where the rigid geometry itself kinks). Changes below
+    10⁻⁵ of the load (1.4 N, N·m) count as converged."""
+    z, cross = loaded_state(step_tables[2], y, roll)
+    f = [_forces(a, y, z, roll, cross)[SMOOTH_COMPONENTS] for a in step_tables]
+    e1, e2 = np.abs(f[0] - f[1]), np.abs(f[1] - f[2])
+    small = e1 < 1e-5 * 2 * LOAD
+    assert np.all(small | (e1 >= 3.0 * e2)), (e1, e2)
+    assert np.all(e2 < 2e-4 * 2 * LOAD)
