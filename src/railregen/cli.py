@@ -259,6 +259,9 @@ def run(
     ] = None,
     friction: Annotated[float | None, typer.Option(
         help="full model: wheel-rail friction coefficient (default 0.3)")] = None,
+    speed_profile: Annotated[str | None, typer.Option(
+        help="speed profile instead of the constant --speed: seed002 (25 -> 350 km/h over "
+             "5 km), seed002-300-350, or a CSV 'distance [m], speed [km/h]'")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
 ) -> None:
     """Run the vehicle (vertical, or --model full) on a track; write summary.json, results.nc,
@@ -271,7 +274,8 @@ def run(
                                    secondary_damper=secondary_damper, speed_kmh=speed,
                                    track=track, length=length, seed=seed, load=load,
                                    outputs=outputs, track_model=track_model, model=model,
-                                   curve=curve, creep_law=creep_law, friction=friction)
+                                   curve=curve, creep_law=creep_law, friction=friction,
+                                   speed_profile=speed_profile)
         if compare is not None:
             load_damper(compare)
         s = run_to_dir(sc, out, compare)

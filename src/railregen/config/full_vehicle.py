@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Annotated
 
 import yaml
+from pydantic import Field
 
 from railregen.config.damper import BilinearDamper, _q
 from railregen.config.errors import validate
@@ -31,6 +32,11 @@ class FullVehicleConfig(VehicleConfig):
     Primary springs per axlebox (8), air springs per bogie side (4), secondary lateral damper
     and lateral bump stop per bogie (2), yaw dampers per bogie side (4), anti-roll bar and
     traction rod per bogie (2).
+
+    Along a speed profile (docs/full_model.md): ``motored_wheelsets`` carry the traction
+    torque and ``braked_wheelsets`` the braking torque (leading wheelset first; a trailer car:
+    no motored wheelsets), ``gear_ratio`` gives the motor side, and the Davis running
+    resistance of the car is ``resistance_a + resistance_b·V + resistance_c·V²`` [N].
     """
 
     carbody_yaw_inertia: Annotated[float, _I]
@@ -62,6 +68,14 @@ class FullVehicleConfig(VehicleConfig):
     anti_roll_stiffness: Annotated[float, _q("N*m/rad", ge=0, le=1e9)]
     traction_rod_stiffness: Annotated[float, _q("N/m", ge=0, le=1e10)]
     traction_rod_half_span: Annotated[float, _q("m", ge=0, le=5)] = 0.0
+    motored_wheelsets: Annotated[list[bool], Field(min_length=4, max_length=4)] = \
+        [True, True, True, True]
+    braked_wheelsets: Annotated[list[bool], Field(min_length=4, max_length=4)] = \
+        [True, True, True, True]
+    gear_ratio: Annotated[float, _q("1", gt=0, le=20)] = 2.379
+    resistance_a: Annotated[float, _q("N", ge=0, le=1e6)] = 1000.0
+    resistance_b: Annotated[float, _q("N*s/m", ge=0, le=1e5)] = 15.0
+    resistance_c: Annotated[float, _q("N*s^2/m^2", ge=0, le=1e3)] = 1.0
 
     def with_load(self, case: str | None) -> FullVehicleConfig:
         """Copy with the carbody mass of a load case; roll, pitch and yaw inertias scale."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 import yaml
 from pydantic import field_validator
 
@@ -30,6 +31,9 @@ CREEP_LAWS = ("kalker-linear", "shen-hedrick-elkins", "fastsim", "polach")
 MIN_CURVE_RADIUS = 150.0
 """Smallest curve radius accepted in a user track file [m] (issue 5)."""
 
+MAX_PROFILE_SPEED_KMH = 500.0
+"""Largest speed of a scenario's speed profile [km/h] (the limit of ``speed_kmh``)."""
+
 
 class RunSolver(_Model):
     """Integrator settings. ``method``: ``"auto"`` takes the explicit Dormand–Prince 5(4)
@@ -45,7 +49,8 @@ class RunSolver(_Model):
 
 
 class Scenario(_Model):
-    """One run of the vehicle (vertical model, or the full 3-D model) at constant speed.
+    """One run of the vehicle (vertical model, or the full 3-D model), at constant speed or along
+    a speed profile.
 
     ``track`` is either the name of an irregularity spectrum (``SPECTRUM_NAMES``, synthesised
     with ``seed``) or the path of a measured irregularity CSV
@@ -61,6 +66,12 @@ class Scenario(_Model):
     The full model also uses ``curve`` (a designed-track preset ``c1``..``c6``, ``straight``, or
     a YAML file of segments, :func:`curve_from_file`), ``creep_law`` and ``friction`` (wheel–rail
     coefficient μ). ``irregularity_scale`` multiplies the rail irregularity (0: smooth track).
+
+    ``speed_profile``: None runs at the constant ``speed_kmh``; otherwise anything
+    :func:`railregen.track.speed.load_speed_profile` takes (``seed002``, ``seed002-300-350``,
+    a CSV ``distance [m], speed [km/h]`` or a mapping ``kind: constant | ramp | table |
+    seed002``, speeds in m/s). The run then covers ``run_in + length`` metres of travelled
+    distance along the profile (docs/vehicle.md "Speed profiles"); ``speed_kmh`` is not used.
     """
 
     vehicle: str | VehicleConfig = "crh380a"
@@ -81,6 +92,24 @@ class Scenario(_Model):
     solver: RunSolver = RunSolver()
     outputs: Literal["standard", "full"] = "standard"
     track_model: str | TrackLayerConfig = RIGID
+    speed_profile: str | dict | None = None
+
+    @field_validator("speed_profile", mode="before")
+    @classmethod
+    def _speed_profile(cls, v):
+        if v is None:
+            return v
+        if isinstance(v, Path):
+            v = str(v)
+        if not isinstance(v, str | dict):
+            raise ValueError(f"{v!r}: expected a profile name, a .csv file or a mapping")
+        try:
+            check_speed_profile(v)
+        except RailregenInputError as exc:
+            rest = str(exc).removeprefix("speed_profile")
+            rest = rest[3:] if rest.startswith(" = ") else rest.lstrip(".")
+            raise ValueError(rest) from None
+        return v
 
     @field_validator("track_model", mode="before")
     @classmethod
@@ -144,6 +173,21 @@ class Scenario(_Model):
             v = load_full_vehicle(v)
         return v.with_load(self.load)
 
+    def resolved_speed_profile(self):
+        """The run's :class:`~railregen.track.speed.SpeedProfile`: ``speed_profile``, or the
+        constant ``speed_kmh``. A profile whose segments all hold one speed is returned as
+        :meth:`~railregen.track.speed.SpeedProfile.constant` of it (the same samples as the
+        constant-speed run)."""
+        from railregen.track.speed import SpeedProfile
+
+        if self.speed_profile is None:
+            return SpeedProfile.constant(self.speed_kmh / 3.6)
+        prof = check_speed_profile(self.speed_profile)
+        _, _, v0, a = prof.breakpoints
+        if np.all(a == 0.0) and np.all(v0 == v0[0]):
+            return SpeedProfile.constant(float(v0[0]))
+        return prof
+
     def measured_track(self) -> Path | None:
         """Path of the measured irregularity CSV, or None when ``track`` names a spectrum."""
         return None if self.track in SPECTRUM_NAMES else Path(self.track)
@@ -164,6 +208,32 @@ class Scenario(_Model):
         s = (self.secondary_damper if not isinstance(self.secondary_damper, str)
              else load_damper(self.secondary_damper))
         return p, s
+
+
+def check_speed_profile(value):
+    """The :class:`~railregen.track.speed.SpeedProfile` of a ``speed_profile`` value, checked:
+    speeds in [0, :data:`MAX_PROFILE_SPEED_KMH`] km/h (one-line error naming the field)."""
+    from railregen.track.speed import MAX_RATE, load_speed_profile
+
+    try:
+        prof = load_speed_profile(value)
+    except RailregenInputError as exc:
+        msg = str(exc)
+        if not msg.startswith("speed_profile"):
+            msg = f"speed_profile = {value!r}: {msg}"
+        raise RailregenInputError(msg) from None
+    _, _, v0, acc = prof.breakpoints
+    top = float(np.max(v0)) * 3.6
+    if top > MAX_PROFILE_SPEED_KMH * (1 + 1e-12) or float(np.min(v0)) < 0:
+        raise RailregenInputError(
+            f"speed_profile = {value!r}: speeds up to {top:.6g} km/h; allowed range [0, "
+            f"{MAX_PROFILE_SPEED_KMH:g}] km/h")
+    rate = float(np.max(np.abs(acc)))
+    if rate > MAX_RATE * (1 + 1e-12):
+        raise RailregenInputError(
+            f"speed_profile = {value!r}: accelerations up to {rate:.4g} m/s²; allowed range "
+            f"[-{MAX_RATE:g}, {MAX_RATE:g}] m/s²")
+    return prof
 
 
 def scenario_from_dict(data: dict) -> Scenario:
@@ -249,6 +319,10 @@ def load_scenario(path: Path) -> Scenario:
     except (OSError, yaml.YAMLError) as exc:
         raise RailregenInputError(f"scenario file {path}: cannot read ({exc})") from None
     data = data or {}
+    prof = data.get("speed_profile") if isinstance(data, dict) else None
+    if (isinstance(prof, str) and not Path(prof).is_absolute()
+            and (Path(path).parent / prof).is_file()):
+        data["speed_profile"] = str(Path(path).parent / prof)
     track = data.get("track") if isinstance(data, dict) else None
     if isinstance(track, str) and track not in SPECTRUM_NAMES and not Path(track).is_absolute():
         beside = Path(path).parent / track

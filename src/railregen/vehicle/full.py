@@ -5,7 +5,8 @@ own station (x forward along the track centre line, y to the **left**, z **up**,
 vehicle speed V). DoFs (``DOF_NAMES``, 35): carbody and bogie i = 1 (leading), 2: lateral y,
 bounce z, roll φ (left side up), pitch β (nose up), yaw ψ (nose left); wheelset j = 1..4: y, z,
 φ, ψ and the spin deviation θ_s (rotation about the axle, positive in the sense of rolling
-forward, on top of the nominal V/r0). Longitudinal motion is prescribed (constant speed).
+forward, on top of the nominal V(t)/r0). Longitudinal motion is prescribed: constant speed, or
+a speed profile V(t), a(t) (docs/full_model.md "Speed profiles, traction and braking").
 
 A point of a body at (x_p, y_p, e) from its centre of gravity (e: height above the CG) moves
 (small angles; Garg & Dukkipati 1984 §2, Iwnicki (ed.) 2006 ch. 9)::
@@ -25,11 +26,14 @@ track frame act on every body (Iwnicki 2006 eq. 9.2 form, track-plane components
 
     lateral   F_y = m·(g·sin θ_t − V²κ·cos θ_t)
     vertical  F_z = −m·(g·cos θ_t + V²κ·sin θ_t)
-    yaw       M_z = −I_z·V·dκ/dt
+    yaw       M_z = −I_z·d(Vκ)/dt = −I_z·(V·dκ/dt + a·κ)
 
 with θ_t = asin(h/G) the cant angle (h signed as in :mod:`railregen.track.geometry`). The
 wheelset's spin gives the gyroscopic couples ``+J_y·Ω₀·ψ̇`` (roll) and ``−J_y·Ω₀·φ̇`` (yaw),
-Ω₀ = V/r0. Wheel–rail forces come from a compiled contact element of one wheelset (the
+Ω₀ = V(t)/r0. Along a speed profile the spin-deviation DoF carries the inertia of the nominal
+spin-up, ``−J_y·a/r0``, and the traction or braking torque ``T_j`` of
+:func:`traction_torques`, reacted by the bogie frame's pitch (``+T_j``, nose up in traction).
+Wheel–rail forces come from a compiled contact element of one wheelset (the
 ``contact_fn`` argument, :func:`railregen.vehicle.wheel_rail.wheelset_contact`), driven by the
 vertical and lateral rail irregularity and the curvature and cant at the wheelset.
 """
@@ -45,6 +49,7 @@ from numba import njit
 from railregen.config.full_vehicle import FullVehicleConfig
 from railregen.damper import layout as L
 from railregen.damper.kernel import damper_eval
+from railregen.solver.colouring import coloured_jacobian
 from railregen.vehicle.vertical import rail_input, sparse_rows
 
 GRAVITY = 9.81
@@ -286,16 +291,23 @@ def track_frame_offsets(track, s_ref, body_offsets):
 
 
 def track_tables(geom: FullGeometry, track, speed: float, duration: float, dt: float,
-                 s_start: float):
+                 s_start: float, profile=None):
     """Time tables of the track geometry for the compiled right-hand side.
 
     Returns ``q_track`` and its rate (n, NDOF): the frame offsets of :func:`track_frame_offsets`
     placed on each body's lateral, yaw and roll DoF; and ``station`` (n, 7, 3): curvature κ
-    [1/m], cant angle θ_t [rad] and dκ/dt [1/(m·s)] at every body's station.
+    [1/m], cant angle θ_t [rad] and dκ/dt = κ'(s)·V(t) [1/(m·s)] at every body's station.
+    ``profile`` (a :class:`~railregen.track.speed.SpeedProfile`) replaces the constant
+    ``speed``: the carbody is at ``s_start + s(t)``.
     """
     n = int(math.floor(duration / dt + 1e-9)) + 2
     t = np.arange(n) * dt
-    s_ref = s_start + speed * t
+    if profile is None:
+        s_ref = s_start + speed * t
+        vel = np.full(n, float(speed))
+    else:
+        s_ref = s_start + np.asarray(profile.distance(t), float)
+        vel = np.asarray(profile.speed(t), float)
     q = np.zeros((n, NDOF))
     station = np.zeros((n, N_BODIES, 3))
     if track is not None:
@@ -307,9 +319,65 @@ def track_tables(geom: FullGeometry, track, speed: float, duration: float, dt: f
         s = s_ref[:, None] + geom.body_offsets[None, :]
         station[:, :, 0] = track.curvature(s)
         station[:, :, 1] = cant_angle(track.cant(s))
-        station[:, :, 2] = track.curvature_rate(s) * speed
+        station[:, :, 2] = track.curvature_rate(s) * vel[:, None]
     rate = np.gradient(q, dt, axis=0) if n > 1 else np.zeros_like(q)
     return q, rate, station
+
+
+def running_resistance(speed, a, b, c):
+    """Davis running resistance ``R = A + B·V + C·V²`` [N] (Iwnicki (ed.) 2006, *Handbook of
+    Railway Vehicle Dynamics*, traction chapter; Davis 1926), V [m/s], A [N], B [N·s/m],
+    C [N·s²/m²]."""
+    v = np.asarray(speed, float)
+    return a + b * v + c * v * v
+
+
+def longitudinal_force(total_mass, acceleration, resistance):
+    """Force the wheels must exert on the rails along the track to follow the profile [N]:
+    ``F = m·a + R`` (Newton's second law of the whole car, longitudinal motion prescribed;
+    the rotating inertia of the wheelsets is in :func:`traction_torques`)."""
+    return total_mass * np.asarray(acceleration, float) + np.asarray(resistance, float)
+
+
+def traction_torques(force, acceleration, motored, braked, r0, spin_inertia):
+    """Torque on each wheelset's axle [N·m] (positive: traction, in the sense of rolling on).
+
+    The demanded force F is shared equally by the motored wheelsets when F ≥ 0 (traction) and
+    by the braked wheelsets when F < 0 (braking). The axle's moment balance in steady rolling
+    (Iwnicki (ed.) 2006, traction chapter: T = r·F_x + J·Ω̇) gives::
+
+        T_j = r0·F/n + J_y·a/r0      (wheelset j motored or braked for the sign of F)
+        T_j = 0                      (otherwise: a free wheelset, spun up by its creep force)
+
+    so that the longitudinal creep forces of all wheelsets carry F (the J_y·a/r0 part spins the
+    wheelset up with V/r0).
+
+    Parameters
+    ----------
+    force, acceleration : array_like, shape (n,)
+        F [N] (:func:`longitudinal_force`) and the vehicle acceleration a [m/s²].
+    motored, braked : sequence of bool, length 4
+    r0 : float
+        Nominal rolling radius [m].
+    spin_inertia : float
+        J_y of one wheelset [kg·m²].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 4)
+    """
+    f = np.atleast_1d(np.asarray(force, float))
+    acc = np.atleast_1d(np.asarray(acceleration, float)) + 0.0 * f
+    mot = np.asarray(motored, bool)
+    brk = np.asarray(braked, bool)
+    out = np.zeros((f.size, 4))
+    for sel, mask in ((f >= 0.0, mot), (f < 0.0, brk)):
+        n = int(mask.sum())
+        if n == 0:
+            continue
+        per = r0 * f / n + spin_inertia * acc / r0
+        out[np.ix_(sel, mask)] = per[sel, None]
+    return out
 
 
 def output_layout(n_dampers: int, n_contact_out: int) -> dict[str, tuple[int, int]]:
@@ -329,13 +397,27 @@ def output_layout(n_dampers: int, n_contact_out: int) -> dict[str, tuple[int, in
 
 def kernel_args(geom: FullGeometry, v: FullVehicleConfig, dP, doff, dnz, contact_args,
                 n_contact_out: int, z_static, exc_r, exc_rd, exc_dt, ramp, q_track, q_track_rate,
-                station, track_dt, speed):
-    """The args tuple of the compiled right-hand side (:func:`full_rhs`)."""
+                station, track_dt, speed, lon=None, rolling_radius=None):
+    """The args tuple of the compiled right-hand side (:func:`full_rhs`).
+
+    ``lon`` (n, 6) on the track tables' time grid: speed V [m/s], acceleration a [m/s²] and
+    the four axle torques T_j [N·m] (:func:`traction_torques`); default the constant ``speed``
+    without torques. The kernel's table adds the net spin torques T_j − J_y·a/r0.
+    ``rolling_radius``: r0 of the nominal spin V/r0 (default the vehicle's
+    wheel radius)."""
     table = np.column_stack([geom.spring_k, np.zeros(geom.spring_k.size), geom.spring_static])
     body_idx = np.array([[body_dof(b, "lateral"), body_dof(b, "bounce"), body_dof(b, "yaw")]
                          for b in range(N_BODIES)], dtype=np.int64)
     ws = np.array([15 + 5 * j for j in range(4)], dtype=np.int64)
-    gyro = v.wheelset_spin_inertia * speed / v.wheel_radius
+    gyro = v.wheelset_spin_inertia / v.wheel_radius      # J_y/r0: gyroscopic couple / V
+    if lon is None:
+        lon = np.zeros((2, 6))
+        lon[:, 0] = speed
+    lon = np.ascontiguousarray(lon, float)
+    r0 = v.wheel_radius if rolling_radius is None else float(rolling_radius)
+    # columns 6..9: the net axle torque T_j − J_y·a/r0 (nominal spin-up V/r0 of the contact)
+    lon = np.column_stack([lon, lon[:, 2:6] - v.wheelset_spin_inertia * lon[:, 1:2] / r0])
+    pitch = np.array([body_dof(1 + i, "pitch") for i in range(2)], dtype=np.int64)
     scratch_f = np.zeros((4, N_FORCES))
     scratch_o = np.zeros((4, N_POINTS, n_contact_out))
     bump = np.array([geom.bump_clearance, geom.bump_stiffness])
@@ -343,7 +425,7 @@ def kernel_args(geom: FullGeometry, v: FullVehicleConfig, dP, doff, dnz, contact
             dP, doff, dnz, *sparse_rows(geom.bump_G), bump, geom.body_mass,
             geom.body_yaw_inertia, body_idx, ws, np.asarray(z_static, float), float(gyro),
             contact_args, exc_r, exc_rd, float(exc_dt), float(ramp), q_track, q_track_rate,
-            station, float(track_dt), float(speed), scratch_f, scratch_o)
+            station, float(track_dt), lon, pitch, scratch_f, scratch_o)
 
 
 @njit(cache=True)
@@ -365,6 +447,23 @@ def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
     for b in range(station.shape[1]):
         for c in range(3):
             st[b, c] = (1.0 - w) * station[k, b, c] + w * station[k + 1, b, c]
+
+
+@njit(cache=True)
+def _lon_at(t, dt, lon, out):
+    """Linear interpolation of the longitudinal table (V, a, axle torques) at time ``t``."""
+    n = lon.shape[0]
+    u = t / dt
+    k = int(u)
+    if k > n - 2:
+        k = n - 2
+    if k < 0:
+        k = 0
+    w = u - k
+    if w > 1.0:
+        w = 1.0
+    for i in range(lon.shape[1]):
+        out[i] = lon[k, i] + w * (lon[k + 1, i] - lon[k, i])
 
 
 @njit(cache=True)
@@ -391,7 +490,7 @@ def full_rhs(t, z, args, dz, y, contact_fn):
     """
     (mass, s_ptr, s_idx, s_val, el, d_ptr, d_idx, d_val, dP, doff, dnz, b_ptr, b_idx, b_val,
      bump, body_mass, body_iz, body_idx, ws, z_static, gyro, cargs, exc_r, exc_rd, exc_dt,
-     ramp, q_track, q_rate, station, track_dt, speed, sf, so) = args
+     ramp, q_track, q_rate, station, track_dt, lon, pitch, sf, so) = args[:N_ARGS]
     nq = mass.shape[0]
     nd = d_ptr.shape[0] - 1
     nco = so.shape[2]
@@ -402,7 +501,12 @@ def full_rhs(t, z, args, dz, y, contact_fn):
     qgd = np.empty(nq)
     st = np.empty((station.shape[1], 3))
     _track_at(t, track_dt, q_track, q_rate, station, qg, qgd, st)
+    lv = np.empty(lon.shape[1])
+    _lon_at(t, track_dt, lon, lv)
+    speed = lv[0]
+    acc_x = lv[1]
     v2 = speed * speed
+    omega_gyro = gyro * speed            # J_y·V/r0
     for i in range(nq):
         acc[i] = 0.0
     # track-frame inertial and gravity terms
@@ -412,7 +516,7 @@ def full_rhs(t, z, args, dz, y, contact_fn):
         m = body_mass[b]
         acc[body_idx[b, 0]] += m * (GRAVITY * np.sin(th) - v2 * kap * np.cos(th))
         acc[body_idx[b, 1]] -= m * (GRAVITY * np.cos(th) + v2 * kap * np.sin(th))
-        acc[body_idx[b, 2]] -= body_iz[b] * speed * st[b, 2]
+        acc[body_idx[b, 2]] -= body_iz[b] * (speed * st[b, 2] + acc_x * kap)
     # linear elements
     for e in range(s_ptr.shape[0] - 1):
         delta = 0.0
@@ -469,9 +573,12 @@ def full_rhs(t, z, args, dz, y, contact_fn):
                    rld_r, rvd_l, rvd_r, st[3 + j, 0], st[3 + j, 1], forces, out)
         acc[w] += forces[1]
         acc[w + 1] += forces[2]
-        acc[w + 2] += forces[3] + gyro * qd[w + 3]
-        acc[w + 3] += forces[5] - gyro * qd[w + 2]
-        acc[w + 4] += forces[4]
+        acc[w + 2] += forces[3] + omega_gyro * qd[w + 3]
+        acc[w + 3] += forces[5] - omega_gyro * qd[w + 2]
+        # traction / braking torque on the axle, nominal spin-up J_y·a/r0, frame reaction
+        torque = lv[2 + j]
+        acc[w + 4] += forces[4] + lv[6 + j]
+        acc[pitch[j // 2]] += torque
         for i in range(N_FORCES):
             y[fbase + j * N_FORCES + i] = forces[i]
         for p in range(N_POINTS):
@@ -500,6 +607,20 @@ def make_full_eval(contact_fn):
 
         _EVALS[key] = (contact_fn, full_eval)
     return _EVALS[key][1]
+
+
+N_ARGS = 34
+"""Entries of the right-hand side's ``args`` (:func:`kernel_args`); a 35th, the Jacobian's
+colouring (:func:`coloured_full_jacobian`), is ignored by :func:`full_rhs`."""
+
+
+@njit  # not cached: takes a function argument (see solver.integrators)
+def coloured_full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
+    """Forward-difference Jacobian with one right-hand-side call per colour (signature of
+    :func:`full_jacobian`): ``args[N_ARGS]`` holds the colouring of the probed sparsity pattern
+    (:mod:`railregen.solver.colouring`, Curtis–Powell–Reid), about 30 calls instead of 96 with
+    8 regenerative dampers."""
+    coloured_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats, args[N_ARGS])
 
 
 @njit  # not cached: takes a function argument (see solver.integrators)

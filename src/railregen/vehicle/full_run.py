@@ -26,23 +26,30 @@ from railregen.config.scenario import Scenario
 from railregen.damper import layout as L
 from railregen.damper.kernel import initial_state, n_states, state_scales
 from railregen.errors import RailregenInputError
+from railregen.solver.colouring import colouring_arrays, greedy_colouring, sparsity_pattern
 from railregen.solver.explicit import integrate_explicit
 from railregen.solver.integrators import integrate_blocks
 from railregen.track.geometry import uncompensated_lateral_acceleration
 from railregen.vehicle.full import (
     BODIES,
     DOF_NAMES,
+    N_ARGS,
     N_FORCES,
     N_POINTS,
     N_POW,
     NDOF,
     build_full_geometry,
+    coloured_full_jacobian,
     full_jacobian,
     kernel_args,
+    longitudinal_force,
     make_full_eval,
     output_layout,
+    running_resistance,
     track_tables,
+    traction_torques,
 )
+from railregen.vehicle.run import profile_attrs, profile_channels, profile_time, v_mean
 
 TRACK_TABLE_DT = 0.01
 """Time step of the track-geometry tables [s] (curvature and cant are piecewise linear in
@@ -75,7 +82,7 @@ def default_contact(sc: Scenario, v, contact_constant: float | None = None):
     return wr.wheelset_contact, args, wr.N_CONTACT_OUT, tuple(wr.CONTACT_OUTPUTS)
 
 
-def _excitation(sc: Scenario, geom, rate: float, speed: float):
+def _excitation(sc: Scenario, geom, rate: float, profile):
     """Rail vertical and lateral irregularity at every wheelset on a uniform time grid.
 
     Rows ``4·j + k``: wheelset j, signal k of :data:`RAIL_SIGNALS_PER_WHEELSET`. A spectrum
@@ -87,8 +94,7 @@ def _excitation(sc: Scenario, geom, rate: float, speed: float):
     """
     from railregen.track.excitation import wheel_excitation
     from railregen.track.irregularity import synthesise_irregularity
-    from railregen.track.speed import SpeedProfile
-    from railregen.vehicle.run import measured_irregularity
+    from railregen.vehicle.run import measured_irregularity, profile_time
 
     span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
     total = sc.run_in + sc.length
@@ -96,7 +102,7 @@ def _excitation(sc: Scenario, geom, rate: float, speed: float):
         raise RailregenInputError(
             f"length = {sc.length:g} m: the evaluated track must be longer than the vehicle's "
             f"wheel span (allowed range ({span:g}, 200000] m)")
-    duration = total / speed
+    duration = profile_time(sc, profile, total)
     if sc.irregularity_scale == 0.0:
         r = np.zeros((16, 2))
         return r, r.copy(), duration, duration
@@ -104,8 +110,7 @@ def _excitation(sc: Scenario, geom, rate: float, speed: float):
         irr = measured_irregularity(sc, span)
     else:
         irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
-    exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
-                           duration=duration)
+    exc = wheel_excitation(irr, profile, geom.wheelset_offsets, rate, duration=duration)
     n = exc.time.size
     r = np.empty((16, n))
     rd = np.empty_like(r)
@@ -173,7 +178,8 @@ def build_full_system(sc: Scenario, contact=None, contact_constant: float | None
     v = sc.resolved_full_vehicle()
     primary, secondary = sc.resolved_dampers()
     geom = build_full_geometry(v)
-    speed = sc.speed_kmh / 3.6
+    profile = sc.resolved_speed_profile()
+    speed = float(profile.speed(0.0))
     configs = ([primary] * 8 + [secondary] * 4 + [v.secondary_lateral_damper()] * 2
                + [v.yaw_damper()] * 4)
     dP = np.array([to_params(c) for c in configs])
@@ -187,22 +193,32 @@ def build_full_system(sc: Scenario, contact=None, contact_constant: float | None
     for d, p in enumerate(dP):
         z0[off[d]:off[d] + nz[d]] = initial_state(p, 0.0)
         scales.append(state_scales(p))
-    if contact is None:
+    own_contact = contact is None
+    if own_contact:
         contact = default_contact(sc, v, contact_constant)
     contact_fn, contact_args, n_out, out_names = contact
-    r, rd, dt, duration = _excitation(sc, geom, sc.solver.excitation_rate, speed)
+    r, rd, dt, duration = _excitation(sc, geom, sc.solver.excitation_rate, profile)
     if sc.irregularity_scale == 0.0:
         dt = duration
-    ramp = sc.run_in / speed
+    ramp = profile_time(sc, profile, sc.run_in)
     track = None if sc.curve == "straight" else sc.resolved_curve()
     s_start = -float(geom.wheelset_offsets.min())
+    constant = sc.speed_profile is None
     q_track, q_rate, station = track_tables(geom, track, speed, duration, TRACK_TABLE_DT,
-                                            s_start)
+                                            s_start, None if constant else profile)
     zs = static_penetration(contact_fn, contact_args, n_out, speed,
                             float(geom.wheelset_load_static[0]))
     z_static = np.full(4, zs)
+    r0 = v.wheel_radius
+    if own_contact:
+        from railregen.vehicle.wheel_rail import nominal_rolling_radius
+
+        r0 = nominal_rolling_radius(contact_args)
+    lon = None if constant else longitudinal_table(v, geom, profile, q_track.shape[0], r0)
+    if lon is not None:
+        check_adhesion(sc, v, geom, demanded_force(v, geom, profile, q_track.shape[0])[2])
     args = kernel_args(geom, v, dP, off, nz, contact_args, n_out, z_static, r, rd, dt, ramp,
-                       q_track, q_rate, station, TRACK_TABLE_DT, speed)
+                       q_track, q_rate, station, TRACK_TABLE_DT, speed, lon, r0)
     lay = output_layout(len(configs), n_out)
     sysd = {"eval": make_full_eval(contact_fn), "args": args, "z0": z0, "n_head": n_head,
             "ny": lay["_total"][1], "dof_names": DOF_NAMES, "speed": speed,
@@ -210,9 +226,74 @@ def build_full_system(sc: Scenario, contact=None, contact_constant: float | None
             "damper_params": dP, "damper_offsets": off, "damper_sizes": nz,
             "atol_scale": np.concatenate(scales), "duration": duration, "run_in_time": ramp,
             "layout": lay, "contact_outputs": out_names, "z_static": z_static, "track": track,
-            "s_start": s_start}
+            "s_start": s_start, "profile": profile, "rolling_radius": r0,
+            "total_mass": float(geom.body_mass.sum()), "traction": not constant}
+    if not constant:
+        sysd["speed"] = float(v_mean(profile, duration))
     sysd["z0"] = static_equilibrium(sysd)
+    attach_colouring(sysd)
     return sysd
+
+
+def attach_colouring(sysd: dict) -> None:
+    """Probe the Jacobian's sparsity at the static state and use the coloured Jacobian.
+
+    ``args`` gains the colouring (:func:`railregen.solver.colouring.colouring_arrays`) as its
+    last entry, which the right-hand side ignores, and ``jacobian`` becomes
+    :func:`railregen.vehicle.full.coloured_full_jacobian`. Probing costs ``4·n`` right-hand-side
+    calls (milliseconds); the spin angles, on which nothing depends, are not probed.
+    """
+    args = sysd["args"][:N_ARGS]
+    z0 = sysd["z0"]
+    empty = np.zeros(1, dtype=np.int64)
+    probe_args = (*args, (empty, empty, empty, empty))   # same types as the final tuple
+    spin = [15 + 5 * j + 4 for j in range(4)]   # the wheelsets' spin angles
+    pattern = sparsity_pattern(sysd["eval"], probe_args, z0, sysd["ny"],
+                               sysd["atol_scale"] * 10.0, skip=spin)
+    sysd["args"] = (*args, colouring_arrays(pattern))
+    sysd["jacobian"] = coloured_full_jacobian
+    sysd["jacobian_colours"] = int(greedy_colouring(pattern).max()) + 1
+
+
+def check_adhesion(sc: Scenario, v, geom, force: np.ndarray) -> None:
+    """Input error naming ``speed_profile`` when the demanded force exceeds the adhesion limit
+    μ·(static load of the motored, resp. braked, wheelsets) (Iwnicki (ed.) 2006, traction
+    chapter): beyond it the torque would spin the wheelsets up without bound."""
+    w = float(geom.wheelset_load_static[0])
+    for sel, mask, what in ((force > 0, v.motored_wheelsets, "traction"),
+                            (force < 0, v.braked_wheelsets, "braking")):
+        n = sum(bool(x) for x in mask)
+        if n == 0 or not np.any(sel):
+            continue
+        need = float(np.max(np.abs(force[sel])))
+        limit = sc.friction * n * w
+        if need > limit:
+            raise RailregenInputError(
+                f"speed_profile = {sc.speed_profile!r}: {what} needs up to {need / 1e3:.4g} kN "
+                f"(m·a + running resistance), more than the adhesion limit μ·W = "
+                f"{limit / 1e3:.4g} kN of the {n} {what} wheelset(s) (friction {sc.friction:g}); "
+                f"allowed: a gentler profile")
+
+
+def demanded_force(v, geom, profile, n: int):
+    """V, a and ``F = m·a + R(V)`` on the first ``n`` points of the track tables' grid."""
+    t = np.arange(n) * TRACK_TABLE_DT
+    vel = np.asarray(profile.speed(t), float)
+    acc = np.asarray(profile.acceleration(t), float)
+    force = longitudinal_force(float(geom.body_mass.sum()), acc,
+                               running_resistance(vel, v.resistance_a, v.resistance_b,
+                                                  v.resistance_c))
+    return vel, acc, force
+
+
+def longitudinal_table(v, geom, profile, n: int, r0: float) -> np.ndarray:
+    """The kernel's longitudinal table (n, 6) on the track tables' grid (step
+    :data:`TRACK_TABLE_DT`): V, a, and the axle torques of
+    :func:`railregen.vehicle.full.traction_torques` for ``F = m·a + R(V)``."""
+    vel, acc, force = demanded_force(v, geom, profile, n)
+    torque = traction_torques(force, acc, v.motored_wheelsets, v.braked_wheelsets, r0,
+                              v.wheelset_spin_inertia)
+    return np.column_stack([vel, acc, torque])
 
 
 def accelerations(sysd: dict, z: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -378,8 +459,9 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
     Z, Y, E, stats = integrate_full(sc, sysd, t_out, progress=progress)
     wall = _time.perf_counter() - start
     speed = sysd["speed"]
+    dist, vel, accel = profile_channels(sysd["profile"], t_out)
     ds = xr.Dataset(coords={"time": ("time", t_out, {"units": "s"}),
-                            "distance": ("time", t_out * speed, {"units": "m"}),
+                            "distance": ("time", dist, {"units": "m"}),
                             "dof": ("dof", list(DOF_NAMES)),
                             "damper": ("damper", list(geom.damper_names)),
                             "contact": ("contact", list(WHEELS)),
@@ -387,12 +469,16 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
                             "point": ("point", list(POINTS)),
                             "force_component": ("force_component",
                                                 ["F_x", "F_y", "F_z", "M_x", "M_y", "M_z"])})
+    ds["speed"] = ("time", vel, {"units": "m/s", "long_name": "vehicle speed (profile)"})
+    ds["longitudinal_acceleration"] = ("time", accel, {
+        "units": "m/s2", "long_name": "vehicle acceleration along the track (profile)"})
     ds["q"] = (("time", "dof"), Z[:, :NDOF].copy(), {"long_name": "displacement (m or rad)"})
     ds["qdot"] = (("time", "dof"), Z[:, NDOF:2 * NDOF].copy(), {"long_name": "velocity"})
     a0, _ = lay["acceleration"]
     acc = Y[:, a0:a0 + NDOF].copy()
     ds["qddot"] = (("time", "dof"), acc, {"long_name": "acceleration"})
     _carbody_floor(ds, Z, acc, geom, v, sysd, t_out)
+    _traction_variables(ds, sysd, vel, accel, acc)
     x0, _ = lay["damper_x"]
     v0, _ = lay["damper_v"]
     ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
@@ -426,8 +512,48 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
         "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
         "outputs": sc.outputs, "track_model": "rigid",
         "static_contact_approach_m": float(sysd["z_static"][0]),
+        **profile_attrs(sc, sysd["profile"]),
     })
+    if sc.speed_profile is not None:
+        ds.attrs.update({"running_resistance_N": [v.resistance_a, v.resistance_b,
+                                                  v.resistance_c],
+                         "motored_wheelsets": [int(x) for x in v.motored_wheelsets],
+                         "braked_wheelsets": [int(x) for x in v.braked_wheelsets],
+                         "gear_ratio": v.gear_ratio, "total_mass_kg": sysd["total_mass"]})
     return ds
+
+
+def _traction_variables(ds, sysd, vel, accel, acc) -> None:
+    """Demanded longitudinal force, axle torques and the motor side along the profile.
+
+    ``tractive_force`` F = m·a + R(V) and ``running_resistance`` R (Davis); ``axle_torque``
+    per wheelset (:func:`railregen.vehicle.full.traction_torques`, zero at constant speed
+    without a profile); ``motor_torque`` = T / gear ratio (gear losses neglected) and
+    ``motor_angular_acceleration`` = gear ratio · (a/r0 + θ̈_s) (seed 002 Fig. 8c).
+    """
+    v = sysd["vehicle"]
+    r0 = sysd["rolling_radius"]
+    n = vel.size
+    if not sysd.get("traction"):
+        torque = np.zeros((n, 4))
+        res = np.zeros(n)
+        force = np.zeros(n)
+    else:
+        res = running_resistance(vel, v.resistance_a, v.resistance_b, v.resistance_c)
+        force = longitudinal_force(sysd["total_mass"], accel, res)
+        torque = traction_torques(force, accel, v.motored_wheelsets, v.braked_wheelsets, r0,
+                                  v.wheelset_spin_inertia)
+    ds["running_resistance"] = ("time", res, {"units": "N", "long_name": "Davis A + BV + CV^2"})
+    ds["tractive_force"] = ("time", force, {"units": "N",
+                                            "long_name": "F = m a + R demanded by the profile"})
+    ds["axle_torque"] = (("time", "wheelset"), torque, {
+        "units": "N*m", "long_name": "traction (+) / braking (-) torque on each axle"})
+    ds["motor_torque"] = (("time", "wheelset"), torque / v.gear_ratio, {
+        "units": "N*m", "long_name": "axle torque / gear ratio (gear losses neglected)"})
+    spin = [DOF_NAMES.index(f"wheelset{j + 1}_spin") for j in range(4)]
+    ds["motor_angular_acceleration"] = (
+        ("time", "wheelset"), v.gear_ratio * (accel[:, None] / r0 + acc[:, spin]),
+        {"units": "rad/s2", "long_name": "gear ratio x wheelset angular acceleration"})
 
 
 def _carbody_floor(ds, Z, acc, geom, v, sysd, t_out) -> None:
@@ -444,11 +570,12 @@ def _carbody_floor(ds, Z, acc, geom, v, sysd, t_out) -> None:
     i = {n: DOF_NAMES.index(f"carbody_{n}") for n in ("lateral", "bounce", "roll", "pitch",
                                                        "yaw")}
     track = sysd["track"]
-    s = sysd["s_start"] + sysd["speed"] * t_out
+    s = sysd["s_start"] + ds["distance"].values
+    vel = ds["speed"].values if "speed" in ds else np.full(s.size, sysd["speed"])
     kap = np.zeros_like(s) if track is None else track.curvature(s)
     cant = np.zeros_like(s) if track is None else track.cant(s)
     th = cant_angle(cant)
-    steady = sysd["speed"] ** 2 * kap * np.cos(th) - GRAVITY * np.sin(th)
+    steady = vel ** 2 * kap * np.cos(th) - GRAVITY * np.sin(th)
     lc = geom.bogie_offsets[0]
     for label, x in (("centre", 0.0), ("pivot1", lc), ("pivot2", -lc)):
         ds[f"carbody_acceleration_{label}"] = (
@@ -464,7 +591,7 @@ def _carbody_floor(ds, Z, acc, geom, v, sysd, t_out) -> None:
     ds["curvature"] = ("time", kap, {"units": "1/m", "long_name": "curvature at the carbody"})
     ds["cant"] = ("time", cant, {"units": "m", "long_name": "cant at the carbody"})
     ds["uncompensated_lateral_acceleration"] = (
-        "time", uncompensated_lateral_acceleration(sysd["speed"], kap, cant),
+        "time", uncompensated_lateral_acceleration(vel, kap, cant),
         {"units": "m/s2", "long_name": "a_q = V^2 kappa - g h / G at the carbody centre"})
 
 
@@ -499,5 +626,47 @@ def _contact_variables(ds, Y, lay, sysd, geom) -> None:
             per_wheel = np.stack([tg[..., 0] + tg[..., 2], tg[..., 1] + tg[..., 3]], axis=-1)
             ds[f"wheel_{label}"] = (("time", "contact"), per_wheel.reshape(-1, 8),
                                     {"units": "N", "long_name": "Elkins T-gamma per wheel"})
+    if {"t_gamma", "semi_axis_a", "semi_axis_b", "normal_force"} <= set(names):
+        k, mass = usfd_wheel_wear(*(contact[..., names.index(n)] for n in
+                                    ("t_gamma", "semi_axis_a", "semi_axis_b", "normal_force")))
+        ds["wheel_wear_rate"] = (("time", "contact"), k, {
+            "units": "ug/(m*mm2)", "long_name": "USFD wear rate, contact-area weighted"})
+        ds["wheel_wear_mass_rate"] = (("time", "contact"), mass, {
+            "units": "ug/m", "long_name": "USFD material loss per metre rolled"})
     ds.coords["bogie"] = ("bogie", ["bogie1", "bogie2"])
     ds.attrs["bodies"] = list(BODIES)
+
+
+def usfd_wheel_wear(t_gamma, semi_a, semi_b, normal):
+    """USFD wear of each wheel from its tread and flange contacts.
+
+    Per active contact point (N > 0) the wear rate ``K_p`` [μg/(m·mm²)] of
+    :func:`railregen.contact.wear.usfd_wear_rate` with Tγ_p and the Hertz area
+    ``A_p = π·a·b`` (USFD regimes: Lewis & Dwyer-Joyce 2004; Braghin et al. 2006); the wheel
+    loses ``Σ K_p·A_p`` μg per metre rolled (A in mm²), and its rate is the area-weighted
+    ``Σ K_p·A_p / Σ A_p``.
+
+    Parameters
+    ----------
+    t_gamma, semi_a, semi_b, normal : numpy.ndarray, shape (n, 4, N_POINTS)
+        Per wheelset and point (left tread, right tread, left flange, right flange).
+
+    Returns
+    -------
+    rate, mass : numpy.ndarray, shape (n, 8)
+        Wheel order ``wheelset1.left, wheelset1.right, …``.
+    """
+    from railregen.contact.wear import usfd_wear_rate
+
+    area = np.pi * semi_a * semi_b                                   # m²
+    active = (normal > 0.0) & (area > 0.0)
+    k = np.zeros_like(area)
+    if np.any(active):
+        k[active] = usfd_wear_rate(np.maximum(t_gamma[active], 0.0), area[active])
+    a_mm2 = np.where(active, area, 0.0) * 1e6
+    mass_p = k * a_mm2
+    mass = np.stack([mass_p[..., 0] + mass_p[..., 2], mass_p[..., 1] + mass_p[..., 3]], -1)
+    a_w = np.stack([a_mm2[..., 0] + a_mm2[..., 2], a_mm2[..., 1] + a_mm2[..., 3]], -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rate = np.where(a_w > 0, mass / a_w, 0.0)
+    return rate.reshape(-1, 8), mass.reshape(-1, 8)

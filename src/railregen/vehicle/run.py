@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import time as _time
 from collections.abc import Callable
@@ -63,7 +64,7 @@ def _excitation(sc: Scenario, geom, rate: float):
     ``resample_irregularity``); the wheel inputs then follow by cubic spline as for a
     synthesised track.
     """
-    speed = sc.speed_kmh / 3.6
+    profile = sc.resolved_speed_profile()
     span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
     total = sc.run_in + sc.length
     if sc.length <= span:
@@ -75,9 +76,8 @@ def _excitation(sc: Scenario, geom, rate: float):
         irr = synthesise_irregularity(sc.track, total + span + 10.0, seed=sc.seed)
     else:
         irr = measured_irregularity(sc, span)
-    duration = total / speed
-    exc = wheel_excitation(irr, SpeedProfile.constant(speed), geom.wheelset_offsets, rate,
-                           duration=duration)
+    duration = profile_time(sc, profile, total)
+    exc = wheel_excitation(irr, profile, geom.wheelset_offsets, rate, duration=duration)
     r = np.empty((8, exc.time.size))
     rd = np.empty_like(r)
     for j in range(4):
@@ -85,7 +85,44 @@ def _excitation(sc: Scenario, geom, rate: float):
         r[2 * j + 1] = exc.displacement["right_vertical"][j]
         rd[2 * j] = exc.velocity["left_vertical"][j]
         rd[2 * j + 1] = exc.velocity["right_vertical"][j]
-    return r, rd, 1.0 / rate, duration, speed
+    return r, rd, 1.0 / rate, duration, profile
+
+
+def profile_time(sc: Scenario, profile: SpeedProfile, distance: float) -> float:
+    """Time [s] at which the run has travelled ``distance`` [m] along its speed profile.
+
+    At constant speed V this is ``distance / V`` (the constant-speed runs' own formula, so a
+    constant profile gives the same samples); otherwise
+    :meth:`~railregen.track.speed.SpeedProfile.time_at`. A profile that stops first is an
+    input error naming ``speed_profile``.
+    """
+    _, _, v0, a = profile.breakpoints
+    if v0.size == 1 and a[0] == 0.0:
+        return distance / float(v0[0])
+    t = float(profile.time_at(distance))
+    if not np.isfinite(t):
+        stop = float(profile.distance(profile.breakpoints[0][-1]))
+        raise RailregenInputError(
+            f"speed_profile = {sc.speed_profile!r}: the train stops after {stop:g} m; allowed: "
+            f"a profile that covers run_in + length = {sc.run_in + sc.length:g} m")
+    return t
+
+
+def profile_channels(profile: SpeedProfile, t: np.ndarray):
+    """Travelled distance [m], speed [m/s] and acceleration [m/s²] on the output grid
+    (closed forms of :class:`~railregen.track.speed.SpeedProfile`)."""
+    return (np.asarray(profile.distance(t), float), np.asarray(profile.speed(t), float),
+            np.asarray(profile.acceleration(t), float))
+
+
+def profile_attrs(sc: Scenario, profile: SpeedProfile) -> dict:
+    """Dataset attributes recording the speed profile (segment breakpoints, source)."""
+    t0, s0, v0, a = profile.breakpoints
+    return {"speed_profile": "constant" if sc.speed_profile is None
+            else (sc.speed_profile if isinstance(sc.speed_profile, str)
+                  else json.dumps(sc.speed_profile)),
+            "speed_profile_t0_s": t0.tolist(), "speed_profile_s0_m": s0.tolist(),
+            "speed_profile_v0_m_s": v0.tolist(), "speed_profile_a_m_s2": a.tolist()}
 
 
 def measured_irregularity(sc: Scenario, span: float):
@@ -140,13 +177,22 @@ def build_system(sc: Scenario):
     for d, p in enumerate(dP):
         z0[off[d]:off[d] + nz[d]] = initial_state(p, 0.0)
         scales.append(state_scales(p))
-    r, rd, dt, duration, speed = _excitation(sc, geom, sc.solver.excitation_rate)
-    ramp = sc.run_in / speed
+    r, rd, dt, duration, profile = _excitation(sc, geom, sc.solver.excitation_rate)
+    ramp = profile_time(sc, profile, sc.run_in)
+    speed = float(v_mean(profile, duration))
     args = kernel_args(geom, v.contact_constant, dP, off, nz, r, rd, dt, ramp)
     return {"vehicle": v, "geometry": geom, "configs": configs, "args": args, "z0": z0,
             "atol_scale": np.concatenate(scales), "duration": duration, "speed": speed,
             "run_in_time": ramp, "damper_params": dP, "damper_offsets": off, "damper_sizes": nz,
-            "track_layer": track, "n_head": 2 * nq}
+            "track_layer": track, "n_head": 2 * nq, "profile": profile}
+
+
+def v_mean(profile: SpeedProfile, duration: float) -> float:
+    """Mean speed over ``[0, duration]`` [m/s]: the constant speed, or distance / time."""
+    _, _, v0, a = profile.breakpoints
+    if v0.size == 1 and a[0] == 0.0:
+        return float(v0[0])
+    return float(profile.distance(duration)) / duration
 
 
 CHUNK_S = 1.0
@@ -252,13 +298,17 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
     wall = _time.perf_counter() - start
     stored = stored_energy_series(np.ascontiguousarray(Z), sysd["args"], t_out)
     names = geom.damper_names
+    dist, vel, accel = profile_channels(sysd["profile"], t_out)
     ds = xr.Dataset(coords={"time": ("time", t_out, {"units": "s"}),
-                            "distance": ("time", t_out * sysd["speed"], {"units": "m"}),
+                            "distance": ("time", dist, {"units": "m"}),
                             "dof": ("dof", list(DOF_NAMES)),
                             "damper": ("damper", list(names)),
                             "contact": ("contact", list(geom.contact_names))})
     # every variable gets its own copy: a view would keep the whole solver output (Y holds all
     # 28 channels of every damper) alive however few channels are kept
+    ds["speed"] = ("time", vel, {"units": "m/s", "long_name": "vehicle speed (profile)"})
+    ds["longitudinal_acceleration"] = ("time", accel, {
+        "units": "m/s2", "long_name": "vehicle acceleration along the track (profile)"})
     ds["q"] = (("time", "dof"), Z[:, :NDOF].copy(), {"long_name": "displacement (m or rad)"})
     ds["qdot"] = (("time", "dof"), Z[:, nq:nq + NDOF].copy(), {"long_name": "velocity"})
     a0, _ = lay["acceleration"]
@@ -306,6 +356,7 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
         "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
         "outputs": sc.outputs,
         "track_model": "rigid" if track is None else track.name,
+        **profile_attrs(sc, sysd["profile"]),
     })
     return ds
 

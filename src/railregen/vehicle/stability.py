@@ -1406,7 +1406,8 @@ def full_model_builder(scenario, **overrides):
     """
     from railregen.vehicle.full_run import build_full_system
 
-    fixed = dict({"model": "full", "curve": "straight", "irregularity_scale": 0.0}, **overrides)
+    fixed = dict({"model": "full", "curve": "straight", "irregularity_scale": 0.0,
+                  "speed_profile": None}, **overrides)
     unknown = set(fixed) - set(type(scenario).model_fields)
     if unknown:
         raise RailregenInputError(f"scenario field {sorted(unknown)[0]!r}: not a field of "

@@ -94,6 +94,7 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
         "loss_of_contact_samples": int(np.sum(q <= 0.0)),
         "energy_balance_error": float(balance),
         "speed_kmh": float(ds.attrs["speed_m_s"] * 3.6),
+        "speed_profile": speed_profile_summary(ds, w),
         "simulated_time_s": float(ds.attrs["simulated_time_s"]),
         "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
         "wall_time_s": float(ds.attrs["wall_time_s"]),
@@ -203,6 +204,7 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
             wear[key.removeprefix("wheel_")] = {
                 "mean_N": [float(x) for x in tg.mean(axis=0)],
                 "rms_N": [float(x) for x in np.sqrt(np.mean(tg**2, axis=0))]}
+    wear.update(wear_by_phase(ds, w))
     axle = lat[:, 0::2] + lat[:, 1::2]
     centre_y = ds["carbody_acceleration_y_centre"].values[w]
     return {
@@ -251,6 +253,7 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
         "loss_of_contact_samples": int(np.sum(load <= 0.0)),
         "energy_balance_error": float("nan"),
         "speed_kmh": float(ds.attrs["speed_m_s"] * 3.6),
+        "speed_profile": speed_profile_summary(ds, w),
         "creep_law": ds.attrs.get("creep_law"),
         "simulated_time_s": float(ds.attrs["simulated_time_s"]),
         "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
@@ -261,3 +264,107 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
         "railregen_version": ds.attrs["railregen_version"],
         "config": cfg,
     }
+
+
+SPEED_BAND_KMH = 50.0
+"""Width of the speed bands of :func:`speed_profile_summary` [km/h]."""
+
+PHASES = ("accelerating", "constant", "decelerating")
+
+
+def interval_phases(ds: xr.Dataset, w: slice):
+    """Per output interval of the evaluation window: mid speed [m/s] and operating phase.
+
+    The phase follows the sign of the profile's acceleration over the interval (the speed is
+    piecewise linear in time): 0 accelerating, 1 constant, 2 decelerating.
+    """
+    v = ds["speed"].values[w] if "speed" in ds else np.full(
+        ds["time"].values[w].size, ds.attrs["speed_m_s"])
+    dv = np.diff(v)
+    phase = np.where(dv > 1e-12, 0, np.where(dv < -1e-12, 2, 1))
+    return 0.5 * (v[1:] + v[:-1]), phase
+
+
+def _damper_means(ds: xr.Dataset, w: slice, sel: np.ndarray) -> list[dict]:
+    """Mean input / output power and efficiency of every damper over the selected intervals,
+    from the integrated energies (exact to the solver tolerance, as damper_power_stats)."""
+    t = ds["time"].values[w]
+    dt = np.diff(t)[sel].sum()
+    e_in = np.diff(ds["damper_energy_power_in"].values[w], axis=0)[sel].sum(axis=0)
+    e_out = np.diff(ds["damper_energy_power_out"].values[w], axis=0)[sel].sum(axis=0)
+    return [{"name": str(n), "mean_input_power_W": float(e_in[i] / dt),
+             "mean_output_power_W": float(e_out[i] / dt),
+             "efficiency": float(e_out[i] / e_in[i]) if e_in[i] > 0 else float("nan")}
+            for i, n in enumerate(ds["damper"].values)]
+
+
+def speed_profile_summary(ds: xr.Dataset, w: slice, band_kmh: float = SPEED_BAND_KMH) -> dict:
+    """Damper power along the speed profile: per speed band and per operating phase.
+
+    Each output interval of the evaluation window is assigned to the band of its mid speed
+    (``[k·band, (k+1)·band)`` km/h) and to its phase (:func:`interval_phases`); per group the
+    mean input and output power of every damper are the energy increments over its intervals
+    divided by their total time, the efficiency their ratio (seed 002 §3.3). The whole-run
+    figures stay in ``dampers``.
+    """
+    t = ds["time"].values[w]
+    dist = ds["distance"].values[w]
+    mid, phase = interval_phases(ds, w)
+    dt = np.diff(t)
+    ds_ = np.diff(dist)
+    kmh = mid * 3.6
+    band = np.floor(kmh / band_kmh + 1e-9).astype(int)
+    bands = []
+    for k in np.unique(band):
+        sel = band == k
+        bands.append({"range_kmh": [float(k * band_kmh), float((k + 1) * band_kmh)],
+                      "duration_s": float(dt[sel].sum()), "distance_m": float(ds_[sel].sum()),
+                      "dampers": _damper_means(ds, w, sel)})
+    phases = {}
+    for code, name in enumerate(PHASES):
+        sel = phase == code
+        if not np.any(sel):
+            continue
+        phases[name] = {"duration_s": float(dt[sel].sum()), "distance_m": float(ds_[sel].sum()),
+                        "speed_range_kmh": [float(kmh[sel].min()), float(kmh[sel].max())],
+                        "dampers": _damper_means(ds, w, sel)}
+    return {"profile": ds.attrs.get("speed_profile", "constant"),
+            "band_width_kmh": float(band_kmh),
+            "speed_range_kmh": [float(kmh.min()), float(kmh.max())] if kmh.size else [],
+            "bands": bands, "phases": phases}
+
+
+def wear_by_phase(ds: xr.Dataset, w: slice) -> dict:
+    """Tγ per operating phase and USFD wear per wheel over the evaluation window.
+
+    ``phases``: per phase (:func:`interval_phases`; the samples at the end of each interval)
+    the mean and RMS of Tγ (and Tγ with spin) per wheel (seed 001 §3.2, Figs 21–23).
+    ``usfd``: the time-mean USFD wear rate per wheel [μg/(m·mm²)] and the material loss per
+    metre rolled [μg/m], and its integral over the evaluated distance [μg]
+    (:func:`railregen.vehicle.full_run.usfd_wheel_wear`).
+    """
+    if "wheel_t_gamma" not in ds:
+        return {}
+    _, phase = interval_phases(ds, w)
+    out = {"phases": {}}
+    for code, name in enumerate(PHASES):
+        sel = np.concatenate([[False], phase == code])
+        if not np.any(sel):
+            continue
+        entry = {"duration_s": float(np.diff(ds["time"].values[w])[sel[1:]].sum())}
+        for key in ("wheel_t_gamma", "wheel_t_gamma_spin"):
+            if key in ds:
+                tg = ds[key].values[w][sel]
+                entry[key.removeprefix("wheel_")] = {
+                    "mean_N": [float(x) for x in tg.mean(axis=0)],
+                    "rms_N": [float(x) for x in np.sqrt(np.mean(tg**2, axis=0))]}
+        out["phases"][name] = entry
+    if "wheel_wear_rate" in ds:
+        rate = ds["wheel_wear_rate"].values[w]
+        mass = ds["wheel_wear_mass_rate"].values[w]
+        dist = ds["distance"].values[w]
+        lost = 0.5 * ((mass[1:] + mass[:-1]) * np.diff(dist)[:, None]).sum(axis=0)
+        out["usfd"] = {"mean_wear_rate_ug_per_m_mm2": [float(x) for x in rate.mean(axis=0)],
+                       "mean_mass_loss_ug_per_m": [float(x) for x in mass.mean(axis=0)],
+                       "mass_loss_ug": [float(x) for x in lost]}
+    return out

@@ -8,13 +8,14 @@ a 100 m run-in; the full model uses the vertical model's Hertz constant.
   rest and every vertical figure agrees within 0.2 % (measured ≤ 0.02 %).
 * Independent rails (with cross-level): carbody and bogie RMS accelerations within 1 %
   (measured ≤ 0.1 %); the wheelsets' within 5 % and the primary dampers' mean power within
-  10 % (measured +3 %, +6 %), the secondary dampers' within 30 % (measured +19 %): the
+  10 % (measured +4.5 %, +6.0 %), the secondary dampers' within 30 % (measured +20.6 %): the
   cross-level rolls the wheelsets on their contacts, and in the 3-D model the roll couples with
   the lateral motion (gravitational roll of the contact geometry, the bodies' CG heights,
-  lateral suspension and anti-roll bars), which the vertical model does not have; most of
-  the excess comes from the contact element's kink of F_z in roll at the centred state (with
-  a contact smooth in roll, test_full_model.py, the same track gives −0.0 %, −0.6 %, −3.5 %;
-  docs/full_model.md).
+  lateral suspension and anti-roll bars), which the vertical model does not have. Most of the
+  excess comes from the S1002 tread's contact-point jump at y = ±0.23 mm (9.8 mm across the
+  wheel over a 3.9 µm hump), a kink of the rigid geometry itself: the figures move with the
+  table step (docs/wheel_rail.md, Limitations). With a contact smooth in roll
+  (test_full_model.py) the same track gives −0.0 %, −0.6 %, −3.5 % (docs/full_model.md).
 """
 
 import numpy as np

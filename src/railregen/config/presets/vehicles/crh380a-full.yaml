@@ -55,6 +55,12 @@ bump_stop_stiffness: 1.75e6      # N/m beyond the clearance
 anti_roll_stiffness: 1.0e6       # N*m/rad per bogie
 traction_rod_stiffness: 7.882e6  # N/m per bogie
 traction_rod_half_span: 0.0      # m (one rod on the centre line)
+motored_wheelsets: [true, true, true, true]   # CRH380A motor car: all four axles driven
+braked_wheelsets: [true, true, true, true]
+gear_ratio: 2.379
+resistance_a: 1000.0             # N, Davis A per car
+resistance_b: 15.0               # N*s/m
+resistance_c: 1.0                # N*s^2/m^2
 provenance:
   carbody_mass: "seed 001 Table 4 (34.934e3 kg)"
   carbody_roll_inertia: "reference.md §7a (CRH380A set, Jcx = 110.2e3 kg*m^2)"
@@ -104,4 +110,10 @@ provenance:
   bump_stop_stiffness: "reference.md §7a table linearised: 49 kN at 48 mm, i.e. 49e3/(0.048-0.020) N/m"
   anti_roll_stiffness: "reference.md §7a (1 MN*m/rad)"
   traction_rod_stiffness: "reference.md §7a (7.882 MN/m)"
+  motored_wheelsets: "seed 002 §2 (motor car with traction transmission); reference.md §5(a): CRH380A motor car, all four axles driven (set motored_wheelsets: [false, false, false, false] for a trailer car)"
+  braked_wheelsets: "assumed: braking on all axles (disc brakes on every wheelset)"
+  gear_ratio: "reference.md §5(a): gear ratio 2.379"
+  resistance_a: "assumed (no CRH380A Davis coefficients in the seeds or reference.md): A = 1 kN, B = 15 N*s/m, C = 1.0 N*s^2/m^2 per intermediate car, R = 11.9 kN at 350 km/h (about 95 kN for an 8-car set)"
+  resistance_b: "assumed, see resistance_a"
+  resistance_c: "assumed, see resistance_a"
   traction_rod_half_span: "assumed: single traction rod on the bogie centre line (acts on yaw only when offset)"
