@@ -107,3 +107,54 @@ def spectra_figure(spectra: dict, out: Path) -> str:
         ax.legend(fontsize=7)
     fig.suptitle(note, fontsize=9)
     return _save(fig, out / "acceleration_psd.png").name
+
+
+def _moving_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Centred ``n``-sample moving mean along axis 0 ('valid' part)."""
+    c = np.cumsum(np.vstack([np.zeros((1,) + x.shape[1:]), x]), axis=0)
+    return (c[n:] - c[:-n]) / n
+
+
+def full_model_figures(runs: dict, out: Path) -> list[str]:
+    """Figures of full 3-D runs (``runs``: label -> Dataset of
+    :func:`railregen.vehicle.full_run.simulate_full`): the Elkins wear number Tγ of every wheel
+    against time (seed 001 Fig. 21a; 0.1 s moving mean beside the raw signal of the leading
+    wheelset) and the carbody lateral floor accelerations with the uncompensated lateral
+    acceleration. Returns the PNG file names written into ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    names = []
+    n_runs = len(runs)
+    fig, axes = plt.subplots(n_runs, 1, figsize=(11, 3.2 * n_runs), squeeze=False)
+    for ax, (label, ds) in zip(axes[:, 0], runs.items(), strict=True):
+        w = evaluation_slice(ds)
+        t = ds["time"].values[w]
+        tg = ds["wheel_t_gamma"].values[w]
+        fs = (t.size - 1) / (t[-1] - t[0])
+        n = min(max(int(round(0.1 * fs)), 1), t.size)
+        tm = t[(n - 1) // 2:(n - 1) // 2 + t.size - n + 1]
+        mm = _moving_mean(tg, n)
+        for i, wheel in enumerate(ds["contact"].values):
+            ax.plot(tm, mm[:, i], lw=0.9, label=f"{wheel}, 0.1 s mean")
+        ax.plot(t, tg[:, 0], lw=0.3, color="0.6", label=f"{ds['contact'].values[0]}, raw")
+        ax.set(title=f"{label}: wear number Tγ per wheel", xlabel="time (s)", ylabel="Tγ (N)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=3)
+    names.append(_save(fig, out / "wear_t_gamma.png").name)
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for label, ds in runs.items():
+        w = evaluation_slice(ds)
+        t = ds["time"].values[w]
+        for pos, style in (("centre", "-"), ("pivot1", "--"), ("pivot2", ":")):
+            axes[0].plot(t, ds[f"carbody_acceleration_y_{pos}"].values[w], style, lw=0.6,
+                         label=f"{label}, {pos}")
+        axes[1].plot(t, ds["uncompensated_lateral_acceleration"].values[w], lw=1.0,
+                     label=label)
+    axes[0].set(title="carbody lateral floor acceleration", xlabel="time (s)", ylabel="m/s²")
+    axes[1].set(title="uncompensated lateral acceleration a_q = V²κ − g·h/G",
+                xlabel="time (s)", ylabel="m/s²")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    names.append(_save(fig, out / "lateral_accelerations.png").name)
+    return names

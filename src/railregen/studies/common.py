@@ -76,12 +76,14 @@ class Part:
         write_json(data, path)
         return data
 
-    def rows(self) -> list[dict]:
-        """Finished runs: the KPI row, its summary and its extras, in grid order."""
+    def rows(self, extras: bool = True) -> list[dict]:
+        """Finished runs: the KPI row, its summary and (``extras``: for the vertical model's
+        runs) its extras, in grid order."""
         out = []
         for _, row in self.ok().iterrows():
             h = row["run"]
-            out.append({"row": row, "summary": self.summary(h), "extras": self.extras(h)})
+            out.append({"row": row, "summary": self.summary(h),
+                        "extras": self.extras(h) if extras else None})
         return out
 
 

@@ -10,13 +10,20 @@ positions of seed 001 Table 7. The fast path (FRF × PSD, dampers by their equiv
 coefficient) runs beside every point: for the linear damper it must agree with the time domain
 within the expected scatter of the record.
 
-What the vertical model cannot give (wear index, curved tracks 1–6, lateral and longitudinal
-N_MV) is listed in the report as not yet available.
+The 3-D part (``tracks``, the full model of docs/full_model.md) runs both dampers on the seven
+tracks of seed 001 Table 5 (R = 3000–12 000 m and straight, preset ``c1``..``c6``,
+``straight``) at 350 km/h on the same rails: N_MV with all three axes at body centre, pivot 1
+and pivot 2 beside seed 001 Table 7, the Elkins wear number Tγ RMS per wheel (Fig. 21, constant
+speed), the power of every primary damper per track (Table 8 / Fig. 26), Y/Q and ΔQ/Q.
+
+Not yet available (listed in the report): the wear index under acceleration and deceleration
+(Figs 22–23; hook :data:`PHASES` / :func:`phase_specs`) and the measured line.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from html import escape as html_escape
 from pathlib import Path
 
 import numpy as np
@@ -42,25 +49,95 @@ DAMPERS = ("linear", "psrd")
 POSITIONS = ("centre", "pivot1", "pivot2")
 
 
+TRACKS = ("c1", "c2", "c3", "c4", "c5", "c6", "straight")
+"""Seed 001 Table 5, tracks 1–7: R = 3000, 7000, 8000, 9000, 10 000, 12 000 m and straight
+(the designed-track presets of :func:`railregen.track.geometry.preset_track`: 500 m straight,
+the table's transition, the curve, 5 km in all)."""
+
+TRACK_LABELS = {c: f"track {i + 1}" for i, c in enumerate(TRACKS)}
+
+SEED001_TABLE7 = {
+    "conventional": {"c1": (1.96648, 1.98116, 2.01276), "c2": (1.96780, 1.98074, 2.01323),
+                     "c3": (1.96607, 1.97877, 1.98449), "c4": (1.96653, 1.97878, 2.01042),
+                     "c5": (1.96642, 1.97882, 2.00994), "c6": (1.96656, 1.97902, 2.01000),
+                     "straight": (1.96620, 1.97875, 2.00966)},
+    "psrd": {"c1": (1.96749, 1.98039, 2.01208), "c2": (1.96723, 1.97998, 2.01187),
+             "c3": (1.96594, 1.97803, 2.00841), "c4": (1.96630, 1.97827, 2.00940),
+             "c5": (1.96628, 1.97804, 1.95574), "c6": (1.96637, 1.97831, 2.00905),
+             "straight": (1.96607, 1.97804, 2.00861)},
+}
+"""Seed 001 Table 7 ("Ride comfort assessment (95th percentile weighted RMS acceleration (mean
+ride comfort)) under different track"): N_MV at body centre, pivot 1, pivot 2 for tracks 1–7,
+conventional damper and PSRD, copied from the seed text."""
+
+SEED001_TABLE8 = {"c1": 0.4528, "c2": 0.4528, "c3": 0.4528, "c4": 0.4528, "c5": 0.4527,
+                  "c6": 0.4528, "straight": 0.4527}
+"""Seed 001 Table 8: energy conversion efficiency η of an individual PSRD on tracks 1–7."""
+
+TABLE7_DAMPER = {"linear": "conventional", "psrd": "psrd"}
+
+PHASES = ("constant",)
+"""Speed phases of the wear index that the study runs (seed 001 Fig. 21). Hook for Figs 22–23:
+when the scenario has a speed profile, add ``"acceleration"`` and ``"deceleration"`` here and
+their sweep in :func:`phase_specs`; the report lists them as not yet available until then."""
+
+
 @dataclass(frozen=True)
 class PsrdSize:
-    """Size of the ``psrd`` study: speeds [km/h], evaluated length and run-in [m], track
-    spectrum and its seed (one realisation for all runs)."""
+    """Size of the ``psrd`` study.
+
+    Vertical model over speed: speeds [km/h], evaluated length and run-in [m], track spectrum
+    and its seed (one realisation for all runs). 3-D model on the tracks of seed 001 Table 5:
+    ``tracks`` (names of :data:`TRACKS`) at ``tracks_speed_kmh``, ``tracks_length_m``
+    evaluated after ``tracks_run_in_m`` from the start of each 5 km track, with
+    ``creep_law``; the same spectrum and seed.
+    """
 
     speeds_kmh: tuple[float, ...] = (150, 200, 250, 300, 350)
     length_m: float = 2000.0
     run_in_m: float = 200.0
     track: str = "china-hsr"
     seed: int = 1
+    tracks: tuple[str, ...] = TRACKS
+    tracks_speed_kmh: float = 350.0
+    tracks_length_m: float = 1700.0
+    tracks_run_in_m: float = 300.0
+    creep_law: str = "shen-hedrick-elkins"
 
 
 SIZES = {
     "full": PsrdSize(),
-    "quick": PsrdSize(length_m=500.0, run_in_m=50.0),
-    "smoke": PsrdSize(speeds_kmh=(150, 350), length_m=100.0, run_in_m=30.0),
+    "quick": PsrdSize(length_m=500.0, run_in_m=50.0, tracks_length_m=500.0,
+                      tracks_run_in_m=200.0),
+    "smoke": PsrdSize(speeds_kmh=(150, 350), length_m=100.0, run_in_m=30.0,
+                      tracks=("c1", "straight"), tracks_length_m=30.0, tracks_run_in_m=5.0),
 }
-"""``full`` (2 km per speed, as the demo: 4–9 N_MV windows), ``quick`` (500 m: at least one
-5 s N_MV window at 350 km/h) and ``smoke`` (CI: two speeds, 100 m, no N_MV)."""
+"""``full`` (2 km per speed, as the demo: 4–9 N_MV windows; 3-D: 1.7 km of each track after
+300 m, i.e. the last 200 m of straight, the transition and 1.0–1.2 km of the curve, 3 N_MV
+windows), ``quick`` (500 m: at least one 5 s N_MV window at 350 km/h) and ``smoke`` (CI: two
+speeds, 100 m, no N_MV; 3-D: tracks 1 and 7, 30 m after 5 m, all on the first straight)."""
+
+
+def tracks_spec(size: PsrdSize) -> dict:
+    """The 3-D sweep of the study: primary damper × track (seed 001 Table 5), one rail
+    realisation; the PSRD runs (TR-BDF2, the slow ones) first in grid order."""
+    return {
+        "name": "psrd study (seed 001): 3-D model on tracks 1-7, linear vs PSRD",
+        "description": "CRH380A 3-D model, linear secondary dampers, "
+                       f"{size.tracks_speed_kmh:g} km/h; one rail realisation for all runs.",
+        "base": {"model": "full", "vehicle": "crh380a", "secondary_damper": "linear-secondary",
+                 "track": size.track, "length": size.tracks_length_m,
+                 "run_in": size.tracks_run_in_m, "seed": size.seed,
+                 "speed_kmh": size.tracks_speed_kmh, "creep_law": size.creep_law},
+        "axes": {"primary_damper": list(reversed(DAMPERS)), "curve": list(size.tracks)},
+    }
+
+
+def phase_specs(size: PsrdSize) -> dict:
+    """Sweeps of the acceleration / deceleration phases of the wear index (seed 001 Figs
+    22–23), by phase name. Empty: the vehicle runs at constant speed only (hook, see
+    :data:`PHASES`)."""
+    return {}
 
 
 def sweep_spec(size: PsrdSize) -> dict:
@@ -133,6 +210,41 @@ def _collect(part, fd) -> dict:
             "fd_scatter": float(f["primary_power_scatter"]),
             "fd_carbody_rms": float(f["carbody_rms_acceleration_z_m_s2"]),
             "fd_equivalent_damping": float(f["equivalent_damping_N_s_m"]),
+        }
+    return out
+
+
+def _collect_tracks(part) -> dict:
+    """Per damper and track: the 3-D figures of the report, from the run summaries
+    (:func:`railregen.vehicle.summary.full_run_summary`)."""
+    out: dict = {d: {} for d in DAMPERS}
+    for r in part.rows(extras=False):
+        row, s = r["row"], r["summary"]
+        damper, curve = str(row["primary_damper"]), str(row["curve"])
+        prim = position(s, "primary")
+        pos = s["comfort"]["positions"]
+        tg = s["wear"]["t_gamma"]
+        out[damper][curve] = {
+            "nmv": {p: num(pos[p]["nmv"]) for p in POSITIONS},
+            "nmv_vertical": {p: num(pos[p]["nmv_vertical"]) for p in POSITIONS},
+            "nmv_windows": int(pos["centre"]["nmv_windows"]),
+            "wheels": list(s["wear"]["wheels"]),
+            "t_gamma_rms_N": [num(x) for x in tg["rms_N"]],
+            "t_gamma_mean_N": [num(x) for x in tg["mean_N"]],
+            "t_gamma_rms_mean_N": float(np.mean([num(x) for x in tg["rms_N"]])),
+            "mean_input_power_W": prim["mean_input_power_W"],
+            "mean_output_power_W": prim["mean_output_power_W"],
+            "efficiency": prim["efficiency"],
+            "rms_velocity_m_s": prim["rms_velocity_m_s"],
+            "dampers": [{k: d[k] for k in ("name", "mean_input_power_W", "mean_output_power_W",
+                                           "efficiency", "rms_velocity_m_s")}
+                        for d in s["dampers"] if d["name"].startswith("primary")],
+            "max_Y_over_Q": float(np.nanmax([num(x) for x in s["safety"]["max_abs_Y_over_Q"]])),
+            "max_wheel_unloading": num(s["max_wheel_unloading_dQ_over_Q"]),
+            "carbody_rms_y": num(s["carbody_rms_acceleration_y_m_s2"]),
+            "carbody_rms_z": num(s["carbody_rms_acceleration_z_m_s2"]),
+            "max_uncompensated_m_s2": num(s["max_abs_uncompensated_lateral_acceleration_m_s2"]),
+            "wall_time_s": num(s.get("sweep", {}).get("worker_wall_time_s", s["wall_time_s"])),
         }
     return out
 
@@ -290,24 +402,247 @@ def _seed_rows(data: dict, size: PsrdSize) -> list[list]:
     return rows
 
 
+def _table7_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    """Seed 001 Table 7 beside ours: N_MV (x, y, z) at the three positions, per track."""
+    rows = []
+    for curve in size.tracks:
+        for damper in DAMPERS:
+            d = tracks[damper].get(curve)
+            if d is None:
+                continue
+            seed = SEED001_TABLE7[TABLE7_DAMPER[damper]][curve]
+            rows.append([f"{TRACK_LABELS[curve]} ({curve})", TABLE7_DAMPER[damper],
+                         *[f"{x:.5f}" for x in seed], *[d["nmv"][p] for p in POSITIONS],
+                         *[pct(d["nmv"][p] / x - 1, 3) for p, x in zip(POSITIONS, seed,
+                                                                        strict=True)],
+                         d["nmv_windows"]])
+    return rows
+
+
+def _nmv_change_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    """PSRD against conventional, relative N_MV change per track and position (§3.3)."""
+    rows = []
+    for curve in size.tracks:
+        lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
+        if lin is None or ps is None:
+            continue
+        seed = [SEED001_TABLE7["psrd"][curve][i] / SEED001_TABLE7["conventional"][curve][i] - 1
+                for i in range(3)]
+        ours = [ps["nmv"][p] / lin["nmv"][p] - 1 for p in POSITIONS]
+        rows.append([f"{TRACK_LABELS[curve]} ({curve})", *[pct(x, 2) for x in seed],
+                     *[pct(x, 2) for x in ours]])
+    return rows
+
+
+def _wear_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    rows = []
+    for curve in size.tracks:
+        for damper in DAMPERS:
+            d = tracks[damper].get(curve)
+            if d is not None:
+                rows.append([f"{TRACK_LABELS[curve]} ({curve})", damper, *d["t_gamma_rms_N"],
+                             d["t_gamma_rms_mean_N"]])
+    return rows
+
+
+def _wear_change_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    rows = []
+    for curve in size.tracks:
+        lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
+        if lin is None or ps is None:
+            continue
+        dev = [b / a - 1 if a > 0 else float("nan")
+               for a, b in zip(lin["t_gamma_rms_N"], ps["t_gamma_rms_N"], strict=True)]
+        lower = sum(1 for x in dev if x < 0)
+        rows.append([f"{TRACK_LABELS[curve]} ({curve})",
+                     pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"] - 1, 2),
+                     pct(min(dev), 2), pct(max(dev), 2), f"{lower} of {len(dev)}"])
+    return rows
+
+
+def _track_power_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    rows = []
+    for curve in size.tracks:
+        ps, lin = tracks["psrd"].get(curve), tracks["linear"].get(curve)
+        if ps is None:
+            continue
+        rows.append([f"{TRACK_LABELS[curve]} ({curve})", ps["rms_velocity_m_s"],
+                     ps["mean_input_power_W"], ps["mean_output_power_W"],
+                     min(x["mean_output_power_W"] for x in ps["dampers"]),
+                     max(x["mean_output_power_W"] for x in ps["dampers"]),
+                     100 * ps["efficiency"], pct(SEED001_TABLE8[curve], 4),
+                     lin["mean_input_power_W"] if lin else float("nan")])
+    return rows
+
+
+def _track_safety_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    rows = []
+    for curve in size.tracks:
+        for damper in DAMPERS:
+            d = tracks[damper].get(curve)
+            if d is not None:
+                rows.append([f"{TRACK_LABELS[curve]} ({curve})", damper, d["carbody_rms_z"],
+                             d["carbody_rms_y"], d["max_Y_over_Q"], d["max_wheel_unloading"],
+                             d["max_uncompensated_m_s2"], d["wall_time_s"]])
+    return rows
+
+
+def _track_plots(tracks: dict, size: PsrdSize) -> list[str]:
+    curves = [c for c in size.tracks if c in tracks["linear"] or c in tracks["psrd"]]
+    if not curves:
+        return []
+    k = np.arange(len(curves))
+    labels = [f"{TRACK_LABELS[c].removeprefix('track ')}\n{c}" for c in curves]
+    out = []
+    fig, axs = figure(3)
+    for i, (p, ax) in enumerate(zip(POSITIONS, axs, strict=True)):
+        for j, (damper, marker) in enumerate((("linear", "s"), ("psrd", "o"))):
+            dd = tracks[damper]
+            ax.plot(k, [dd[c]["nmv"][p] if c in dd else np.nan for c in curves], marker + "-",
+                    color=f"C{j}", label=f"railregen, {damper}")
+            ax.plot(k, [SEED001_TABLE7[TABLE7_DAMPER[damper]][c][i] for c in curves],
+                    marker + ":", color=f"C{j}", mfc="none",
+                    label=f"seed 001 Table 7, {TABLE7_DAMPER[damper]}")
+        ax.set_xticks(k, labels, fontsize=7)
+        ax.set_ylabel("N_MV (x, y, z)")
+        ax.set_title(f"N_MV at {p} (seed 001 Table 7 / Fig. 24)", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    out.append(embed(fig))
+
+    fig, (a1, a2) = figure(2)
+    for j, damper in enumerate(DAMPERS):
+        dd = tracks[damper]
+        a1.bar(k + (j - 0.5) * 0.4, [dd[c]["t_gamma_rms_mean_N"] if c in dd else 0.0
+                                     for c in curves], 0.4, label=damper, color=f"C{j}")
+    a1.set_xticks(k, labels, fontsize=7)
+    a1.set_ylabel("Tγ RMS, mean of 8 wheels (N)")
+    a1.set_title("wear index RMS, constant speed (seed 001 Fig. 21b)", fontsize=10)
+    a1.legend(fontsize=7)
+    ps = tracks["psrd"]
+    a2.bar(k - 0.2, [ps[c]["mean_input_power_W"] if c in ps else 0.0 for c in curves], 0.4,
+           label="input (mean of 8)", color="C0")
+    a2.bar(k + 0.2, [ps[c]["mean_output_power_W"] if c in ps else 0.0 for c in curves], 0.4,
+           label="output (mean of 8)", color="C2")
+    a2.axhline(seeds.value(seeds.SEED001, "mean_output_power_W"), color="C3", lw=0.8,
+               label="seed 001 Fig. 26: 21.6 W output")
+    a2.set_xticks(k, labels, fontsize=7)
+    a2.set_ylabel("mean power per PSRD (W)")
+    a2.set_title("power per damper on the tracks (seed 001 Fig. 26)", fontsize=10)
+    a2.legend(fontsize=7)
+    for a in (a1, a2):
+        a.grid(alpha=0.3, axis="y")
+    out.append(embed(fig))
+    return out
+
+
+def _nan_extreme(how, values) -> float:
+    """``min`` or ``max`` of the finite values, NaN when there is none (records too short for
+    the 5 s N_MV window)."""
+    finite = [float(v) for v in values if np.isfinite(v)]
+    return how(finite) if finite else float("nan")
+
+
+def _seed_rows_3d(tracks: dict, size: PsrdSize) -> list[list]:
+    """Headline rows of the 3-D part for the seed comparison table."""
+    lin, ps = tracks["linear"], tracks["psrd"]
+    both = [c for c in size.tracks if c in lin and c in ps]
+    if not both:
+        return []
+    cond = f"{size.tracks_speed_kmh:g} km/h, 3-D, {len(both)} tracks, {size.tracks_length_m:g} m"
+    seed_all = [x for dd in SEED001_TABLE7.values() for c in both for x in dd[c]]
+    ours_all = [d["nmv"][p] for dd in (lin, ps) for c in both for d in [dd[c]]
+                for p in POSITIONS]
+    dev = [abs(ps[c]["nmv"][p] / lin[c]["nmv"][p] - 1) for c in both for p in POSITIONS]
+    seed_dev = [abs(SEED001_TABLE7["psrd"][c][i] / SEED001_TABLE7["conventional"][c][i] - 1)
+                for c in both for i in range(3)]
+    wear = [ps[c]["t_gamma_rms_mean_N"] / lin[c]["t_gamma_rms_mean_N"] - 1 for c in both]
+    out_w = [ps[c]["mean_output_power_W"] for c in both]
+    eff = [ps[c]["efficiency"] for c in both]
+    return [
+        ["Table 7, tracks 1–7", "N_MV (x, y, z), all tracks, positions and dampers", cond,
+         f"{min(seed_all):.5f} – {max(seed_all):.5f}",
+         f"{fmt(_nan_extreme(min, ours_all), 4)} – {fmt(_nan_extreme(max, ours_all), 4)}",
+         "per track below; N_MV of the 3-D model"],
+        ["§3.3 / Table 7", "largest |N_MV change| PSRD vs conventional, tracks 1–7", cond,
+         f"< 0.1 % ({pct(max(seed_dev), 2)} in Table 7)",
+         pct(_nan_extreme(max, dev), 2), ""],
+        ["Fig. 21b", "wear index RMS PSRD vs conventional (mean of 8 wheels)", cond,
+         "slightly lower", f"{pct(min(wear), 2)} … {pct(max(wear), 2)}", "per track below"],
+        ["Fig. 26", "mean regenerated power per PSRD over the tracks (W)", cond,
+         "21.6", f"{fmt(np.mean(out_w))} ({fmt(min(out_w))} – {fmt(max(out_w))})", ""],
+        ["Table 8, tracks 1–7", "efficiency per PSRD", cond, "45.27 – 45.28 %",
+         f"{pct(min(eff))} – {pct(max(eff))}", ""],
+    ]
+
+
+def track_sections(tracks: dict, size: PsrdSize, part) -> dict:
+    """Report sections of the 3-D part: seed 001 Table 7, the wear index, power per damper."""
+    from railregen.report.html import table
+
+    cond = (f"CRH380A 3-D model at {size.tracks_speed_kmh:g} km/h, {size.creep_law}, "
+            f"{size.track} (seed {size.seed}) on every track, {size.tracks_length_m:g} m "
+            f"evaluated after {size.tracks_run_in_m:g} m from the start of each track")
+    wheels = next((d["wheels"] for dd in tracks.values() for d in dd.values()), [])
+    sec = {
+        "Seed 001 Table 7: N_MV on tracks 1–7 (3-D model)": [
+            f"<p>{html_escape(cond)}; sweep folder <code>{part.folder.name}/</code>. "
+            "Seed 001 Table 5 tracks: R = 3000, 7000, 8000, 9000, 10 000, 12 000 m with the "
+            "table's transitions, track 7 straight. N_MV: EN 12299 simplified method with x, y "
+            "(Wd) and z (Wb) floor accelerations, 95th percentile of 5 s RMS values; the seed "
+            "evaluates 5 km per track, this size the length above.</p>",
+            table(_table7_rows(tracks, size),
+                  ["track", "damper", "seed: centre", "seed: pivot 1", "seed: pivot 2",
+                   "railregen: centre", "pivot 1", "pivot 2", "ours/seed − 1: centre",
+                   "pivot 1", "pivot 2", "5 s windows"]),
+            "<p>PSRD against conventional (seed 001 §3.3: 'less than 0.1 %'):</p>",
+            table(_nmv_change_rows(tracks, size),
+                  ["track", "seed: centre", "seed: pivot 1", "seed: pivot 2",
+                   "railregen: centre", "pivot 1", "pivot 2"])],
+        "Wear index (seed 001 Figs 21–23)": [
+            "<p>Elkins wear number Tγ = T_x·γ_x + T_y·γ_y per wheel (tread + flange contact, "
+            "seed 001 eq. of §3.2 without the spin term), RMS over the evaluated length, "
+            "constant speed (Fig. 21b). Seed 001: the PSRD vehicle's wear index is 'slightly "
+            "lower' than the conventional one (no numbers printed).</p>",
+            table(_wear_rows(tracks, size),
+                  ["track", "damper", *[f"{w} (N)" for w in wheels], "mean of wheels (N)"]),
+            table(_wear_change_rows(tracks, size),
+                  ["track", "PSRD vs conventional, mean", "smallest change of a wheel",
+                   "largest", "wheels with lower Tγ under PSRD"]),
+            "<p><b>Acceleration and deceleration phases (Figs 22–23): not yet available</b> — "
+            "the vehicle runs at constant speed; the hook is <code>psrd.PHASES</code> / "
+            "<code>psrd.phase_specs</code> (a speed-profile sweep per phase, added when the "
+            "scenario has a speed profile).</p>"],
+        "Power per damper on tracks 1–7 (seed 001 Table 8 / Fig. 26)": [
+            table(_track_power_rows(tracks, size),
+                  ["track", "PSRD RMS velocity (m/s)", "PSRD input, mean of 8 (W)",
+                   "PSRD output, mean of 8 (W)", "smallest output of a PSRD (W)",
+                   "largest (W)", "efficiency (%)", "seed 001 Table 8 η",
+                   "linear damper absorbed, mean of 8 (W)"]),
+            "<p>Seed 001 Fig. 26: 21.6 W output per PSRD averaged over the seven tracks "
+            "(their measured 5 km line); ours on the China HSR spectrum (see the speed part "
+            "for the reason the power is lower).</p>"],
+        "Ride and safety on tracks 1–7": [
+            table(_track_safety_rows(tracks, size),
+                  ["track", "damper", "carbody centre RMS a_z (m/s²)", "RMS a_y (m/s²)",
+                   "max |Y/Q|", "max ΔQ/Q", "max |a_q| (m/s²)", "worker wall time (s)"])],
+        "Tracks 1–7: figures": _track_plots(tracks, size),
+    }
+    return sec
+
+
 NOT_AVAILABLE = [
-    ("Figs 21–23: Elkins wear index T_γ (constant speed, acceleration, deceleration)",
-     "the wear number exists (railregen.contact.wear.wear_number), but its creep forces and "
-     "creepages need the 3-D vehicle running on the contact model (issue #5)"),
-    ("Table 5, Table 7 tracks 1–6, Table 8 / Fig. 26 tracks 1–6: curved tracks R = 3000–12000 m",
-     "curving needs the 3-D model (issue #5); the vertical model runs the straight track "
-     "(track 7)"),
-    ("Table 7 / Fig. 24: full N_MV (x, y and z)",
-     "the vertical model has no longitudinal or lateral accelerations: the vertical part "
-     "6·a_ZP95 is reported"),
-    ("Figs 22–23: acceleration and deceleration runs",
-     "the vehicle runs at constant speed; a speed-profile run is not yet available"),
+    ("Figs 22–23: wear index under acceleration and deceleration",
+     "the vehicle runs at constant speed; a speed-profile run is not yet available (hook: "
+     "psrd.PHASES / psrd.phase_specs). The constant-speed wear index (Fig. 21) is in the "
+     "3-D part"),
     ("the measured 5 km line of seed 001 (§3.4, Table 6)",
      "its irregularity is not published; the China HSR spectrum (TB/T 3352) stands in"),
 ]
 
 
-def write_report(runner: StudyRunner, part, data: dict, check: list[dict], record: dict) -> Path:
+def write_report(runner: StudyRunner, part, data: dict, check: list[dict], record: dict,
+                 tracks_part=None, tracks: dict | None = None) -> Path:
     from railregen.report.html import table
 
     size = runner.size
@@ -344,8 +679,11 @@ def write_report(runner: StudyRunner, part, data: dict, check: list[dict], recor
             f"evaluated after a {size.run_in_m:g} m run-in; <b>the same rails</b> for every speed "
             f"and damper. Time-domain runs through the sweep engine: "
             f"<code>{part.folder.name}/</code> (its own report: <code>railregen report "
-            f"{part.folder.name}</code>).</p>"],
-        "Seed 001 against railregen": [comparison_table(_seed_rows(data, size))],
+            f"{part.folder.name}</code>). The 3-D part (<code>tracks/</code>): the full "
+            f"model on the seven tracks of seed 001 Table 5 at {size.tracks_speed_kmh:g} km/h "
+            f"(sections below).</p>"],
+        "Seed 001 against railregen": [comparison_table(
+            _seed_rows(data, size) + (_seed_rows_3d(tracks, size) if tracks else []))],
         "Per speed": [table(rows, header),
                       "<p>N_MV: EN 12299 simplified method, vertical part only (Wb-weighted "
                       "z, 95th percentile of 5 s RMS values); nan when the record is shorter "
@@ -364,9 +702,11 @@ def write_report(runner: StudyRunner, part, data: dict, check: list[dict], recor
             table(psrd_fd, ["speed (km/h)", "equivalent coefficient (N·s/m)",
                             "time-domain input (W)", "fast path (W)",
                             "carbody RMS, time domain (m/s²)", "fast path (m/s²)"])],
-        "Not yet available": not_available(NOT_AVAILABLE),
-        "Runtime": runtime_section(runner, record),
     }
+    if tracks is not None:
+        sections.update(track_sections(tracks, size, tracks_part))
+    sections.update({"Not yet available": not_available(NOT_AVAILABLE),
+                     "Runtime": runtime_section(runner, record)})
     v_top = max(data["psrd"]) if data["psrd"] else None
     if v_top is not None:
         d = data["psrd"][v_top]
@@ -397,7 +737,8 @@ def run(out: Path, size="full", *, workers=None, scheduler=None, executor=None,
     Returns
     -------
     StudyResult
-        ``figures``: per damper and speed the report's figures, and the fast-path check.
+        ``figures``: per damper and speed the report's figures (vertical model), the fast-path
+        check, and ``tracks``: per damper and track (seed 001 Table 5) the 3-D figures.
     """
     size_name, size = pick_size(SIZES, size)
     with StudyRunner(NAME, out, size_name, size, workers=workers, scheduler=scheduler,
@@ -407,9 +748,14 @@ def run(out: Path, size="full", *, workers=None, scheduler=None, executor=None,
                                  lambda: fast_path_table(size))
         data = _collect(part, fd)
         check = fast_path_check(data)
+        tracks_part = runner.sweep("tracks", tracks_spec(size)) if size.tracks else None
+        tracks = _collect_tracks(tracks_part) if tracks_part is not None else None
+        # hook for seed 001 Figs 22-23: one sweep per speed phase (none yet: constant speed)
+        for phase, spec in phase_specs(size).items():
+            runner.sweep(f"wear_{phase}", spec)
         result = runner.result(runner.out / "report.html")
         record = runner.record_call(result)
-        write_report(runner, part, data, check, record)
-        result.figures = {**data, "fast_path_check": check}
+        write_report(runner, part, data, check, record, tracks_part, tracks)
+        result.figures = {**data, "fast_path_check": check, "tracks": tracks or {}}
     result.wall_time_s = runner.elapsed()
     return result

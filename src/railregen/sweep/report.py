@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from railregen.report.html import table, write_report
-from railregen.sweep.store import read_spec, read_table
+from railregen.sweep.store import FULL_MODEL_COLUMNS, read_spec, read_table
 
 MAX_MAPS = 12
 """Power maps drawn at most (one per combination of the axes other than speed and track)."""
@@ -29,6 +29,19 @@ MAX_SERIES = 8
 
 BASELINE_TYPE = "linear"
 """Primary damper type drawn as the conventional baseline."""
+
+
+FULL_MODEL_HEADERS = {"nmv": "N_MV (x, y, z)", "t_gamma_rms_N": "Tγ RMS, mean of wheels (N)",
+                      "max_Y_over_Q": "max |Y/Q|",
+                      "carbody_rms_acceleration_y_m_s2": "carbody RMS a_y (m/s²)"}
+"""Comfort-table headers of :data:`railregen.sweep.store.FULL_MODEL_COLUMNS`."""
+
+
+def full_model_columns(ok) -> list[str]:
+    """The full-model KPI columns that the table has and that hold a number in some run (an
+    older KPI table, or a sweep of the vertical model only, shows none)."""
+    return [c for c in FULL_MODEL_COLUMNS
+            if c in ok.columns and bool(np.isfinite(ok[c].astype(float)).any())]
 
 
 def png_data_uri(fig) -> str:
@@ -213,16 +226,23 @@ def write_sweep_report(folder: Path, path: Path | None = None) -> Path:
             ["point", *axes, "primary type", "primary input (W)", "primary output (W)",
              "primary efficiency (%)", "secondary input (W)", "secondary output (W)",
              "secondary efficiency (%)"])]
+        full = full_model_columns(ok)
         sections["Ride comfort"] = [table(
             [_cells(r, axes) + [r["carbody_rms_acceleration_z_m_s2"],
                                 r["bogie1_rms_acceleration_z_m_s2"],
                                 r["bogie2_rms_acceleration_z_m_s2"], r["nmv_vertical"],
-                                r["sperling_z"], r["energy_balance_error"], r["wall_time_s"]]
+                                r["sperling_z"], *[r[c] for c in full],
+                                r["energy_balance_error"], r["wall_time_s"]]
              for _, r in ok.iterrows()],
             ["point", *axes, "carbody RMS a_z (m/s²)", "bogie 1 RMS a_z (m/s²)",
              "bogie 2 RMS a_z (m/s²)", "N_MV vertical part", "Sperling Wz",
+             *[FULL_MODEL_HEADERS[c] for c in full],
              "energy balance error", "wall time (s)"]),
-            "<p>N_MV and Sperling need 5 s and 2 s of record; shorter runs show nan.</p>"]
+            "<p>N_MV and Sperling need 5 s and 2 s of record; shorter runs show nan.</p>"
+            + ("<p>Full 3-D model runs: N_MV with x, y and z (EN 12299 simplified method, "
+               "carbody centre), Elkins wear number Tγ RMS (mean over the 8 wheels), largest "
+               "|Y/Q| of any wheel, carbody lateral RMS acceleration; nan for vertical-model "
+               "runs.</p>" if full else "")]
         sections["Trends"] = trend_plots(ok, axes)
     bad = t[t["status"] != "ok"]
     sections["Failed, invalid and pending runs"] = [

@@ -47,7 +47,7 @@ from pydantic import BaseModel, Field, model_validator
 
 from railregen.config.damper import _Model, load_damper
 from railregen.config.errors import validate
-from railregen.config.scenario import Scenario, scenario_from_dict
+from railregen.config.scenario import CURVE_NAMES, Scenario, scenario_from_dict
 from railregen.config.vehicle import load_vehicle
 from railregen.errors import RailregenInputError
 from railregen.track.irregularity import SPECTRUM_NAMES
@@ -186,14 +186,22 @@ def _file_digest(path: Path) -> str:
 def config_hash(sc: Scenario) -> str:
     """Hash naming a run's files: SHA-256 of the validated scenario with its vehicle and damper
     presets resolved (an edited preset is a new run) and, for a measured track, the file's
-    content. The railregen version is not part of it (it is kept in each summary)."""
+    content. The railregen version is not part of it (it is kept in each summary).
+
+    A full-model scenario (``model: full``) hashes its 3-D vehicle
+    (:meth:`~railregen.config.scenario.Scenario.resolved_full_vehicle`: the ``crh380a-full``
+    preset, or a YAML file of FullVehicleConfig fields) and, for a curve given as a YAML file
+    of segments, that file's content."""
     primary, secondary = sc.resolved_dampers()
+    vehicle = (sc.resolved_full_vehicle() if sc.model == "full" else sc.resolved_vehicle())
     payload = {"scenario": sc.model_dump(mode="json"),
-               "vehicle": sc.resolved_vehicle().model_dump(mode="json"),
+               "vehicle": vehicle.model_dump(mode="json"),
                "dampers": [primary.model_dump(mode="json"), secondary.model_dump(mode="json")]}
     measured = sc.measured_track()
     if measured is not None:
         payload["track_file_sha256"] = _file_digest(measured)
+    if sc.model == "full" and sc.curve not in CURVE_NAMES:
+        payload["curve_file_sha256"] = _file_digest(Path(sc.curve))
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()[:HASH_LENGTH]
 
 
@@ -293,6 +301,20 @@ def _resolve_track(value, base_dir: Path | None):
     return value
 
 
+def _resolve_file(value, base_dir: Path | None):
+    """A relative path of a file (a full-model ``curve`` or ``vehicle`` YAML) is looked up
+    beside the sweep file first; preset names stay as they are."""
+    if (base_dir is not None and isinstance(value, str) and not Path(value).is_absolute()
+            and Path(value).suffix.lower() in (".yaml", ".yml")
+            and (base_dir / value).is_file()):
+        return str(base_dir / value)
+    return value
+
+
+FILE_FIELDS = ("curve", "vehicle")
+"""Scenario fields that may name a YAML file, resolved by :func:`_resolve_file`."""
+
+
 def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
     """Validate a sweep mapping; structural errors raise one line naming the field.
 
@@ -314,11 +336,18 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
         base_dir_b = p.parent
         if isinstance(loaded, dict) and "track" in loaded:
             loaded["track"] = _resolve_track(loaded["track"], base_dir_b)
+        if isinstance(loaded, dict):
+            for key in FILE_FIELDS:
+                if key in loaded:
+                    loaded[key] = _resolve_file(loaded[key], base_dir_b)
         data["base"] = loaded
     spec = validate(SweepSpec, data, prefix="sweep")
     base = dict(spec.base)
     if "track" in base:
         base["track"] = _resolve_track(base["track"], base_dir)
+    for key in FILE_FIELDS:
+        if key in base:
+            base[key] = _resolve_file(base[key], base_dir)
     axes = {}
     for path, raw in spec.axes.items():
         check_axis_path(path)
@@ -334,6 +363,8 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
             raise RailregenInputError(f"sweep.axes.{path}: empty (give at least one value)")
         if path == "track":
             vals = [_resolve_track(v, base_dir) for v in vals]
+        if path in FILE_FIELDS:
+            vals = [_resolve_file(v, base_dir) for v in vals]
         axes[path] = vals
     seen: dict[str, int] = {}
     for g, group in enumerate(spec.zip):

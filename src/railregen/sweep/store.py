@@ -41,9 +41,17 @@ KPI_COLUMNS = (
     "primary_efficiency", "secondary_mean_input_power_W", "secondary_mean_output_power_W",
     "secondary_efficiency", "carbody_rms_acceleration_z_m_s2", "bogie1_rms_acceleration_z_m_s2",
     "bogie2_rms_acceleration_z_m_s2", "nmv_vertical", "sperling_z", "energy_balance_error",
-    "wall_time_s", "real_time_factor",
+    "wall_time_s", "real_time_factor", "nmv", "t_gamma_rms_N", "max_Y_over_Q",
+    "carbody_rms_acceleration_y_m_s2",
 )
-"""KPI table columns, in order; the axis columns (named by their paths) follow ``point``."""
+"""KPI table columns, in order; the axis columns (named by their paths) follow ``point``.
+The last four are figures of the full 3-D model (:data:`FULL_MODEL_COLUMNS`), NaN for a run of
+the vertical model."""
+
+FULL_MODEL_COLUMNS = ("nmv", "t_gamma_rms_N", "max_Y_over_Q", "carbody_rms_acceleration_y_m_s2")
+"""Full-model KPIs: 3-axis N_MV at the carbody centre (EN 12299 simplified method), Elkins
+wear number Tγ RMS over the evaluated length, mean over the wheels [N], the largest |Y/Q| of
+any wheel, carbody centre lateral floor acceleration RMS [m/s²]."""
 
 VALUE_COLUMNS = KPI_COLUMNS[7:]
 """The numeric headline figures of a run."""
@@ -83,7 +91,25 @@ def kpi_values(summary: dict) -> dict:
         "wall_time_s": _num(summary["wall_time_s"]),
         "real_time_factor": _num(summary["real_time_factor"]),
     })
+    out.update(full_model_kpis(summary))
     return out
+
+
+def full_model_kpis(summary: dict) -> dict:
+    """:data:`FULL_MODEL_COLUMNS` of a run summary; NaN where the summary has no such figure
+    (a run of the vertical model, or a full-model record too short for the 5 s N_MV window)."""
+    nan = float("nan")
+    if summary.get("model") != "full":
+        return dict.fromkeys(FULL_MODEL_COLUMNS, nan)
+    tg = summary.get("wear", {}).get("t_gamma", {}).get("rms_N") or []
+    yq = summary.get("safety", {}).get("max_abs_Y_over_Q") or []
+    yq = [x for x in map(_num, yq) if x == x]
+    return {
+        "nmv": _num(summary["comfort"].get("nmv")),
+        "t_gamma_rms_N": float(sum(tg) / len(tg)) if tg else nan,
+        "max_Y_over_Q": max(yq) if yq else nan,
+        "carbody_rms_acceleration_y_m_s2": _num(summary.get("carbody_rms_acceleration_y_m_s2")),
+    }
 
 
 def axis_label(v):

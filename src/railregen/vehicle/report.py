@@ -7,10 +7,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 from railregen.analysis.spectra import vehicle_spectra
-from railregen.config.scenario import Scenario
+from railregen.config.scenario import CURVE_NAMES, Scenario
 from railregen.io import write_json, write_netcdf
 from railregen.report.html import table, write_report
-from railregen.report.vehicle_plots import spectra_figure, vehicle_figures
+from railregen.report.vehicle_plots import (
+    full_model_figures,
+    spectra_figure,
+    vehicle_figures,
+)
 from railregen.vehicle.run import simulate
 from railregen.vehicle.summary import run_summary
 
@@ -42,6 +46,77 @@ def primary_mean(s: dict) -> dict:
             "efficiency": p_out / p_in if p_in > 0 and p_out > 0 else 0.0,
             "rms_velocity_m_s": sum(d["rms_velocity_m_s"] for d in prim) / len(prim),
             "peak_force_N": max(d["peak_force_N"] for d in prim)}
+
+
+def scenario_text(sc: Scenario) -> str:
+    """The report's one-paragraph description of a scenario; a full-model run names its 3-D
+    vehicle (:meth:`~railregen.config.scenario.Scenario.resolved_full_vehicle`), the designed
+    track, the creep law and the friction coefficient."""
+    measured = sc.measured_track()
+    track = (f"the measured track {measured.name}" if measured is not None
+             else f"{sc.track} (seed {sc.seed})")
+    if sc.model == "full":
+        curve = sc.curve if sc.curve in CURVE_NAMES else Path(sc.curve).name
+        return (f"<p>Full 3-D model: {sc.speed_kmh:g} km/h on the designed track "
+                f"{html.escape(curve)} with the irregularity of {html.escape(track)} (scale "
+                f"{sc.irregularity_scale:g}), {sc.length:g} m after a {sc.run_in:g} m run-in; "
+                f"vehicle {html.escape(sc.resolved_full_vehicle().name)}, load "
+                f"{html.escape(str(sc.load or 'nominal'))}; creep law "
+                f"{html.escape(sc.creep_law)}, friction μ = {sc.friction:g}.</p>")
+    return (f"<p>{sc.speed_kmh:g} km/h on {html.escape(track)}, {sc.length:g} m after "
+            f"a {sc.run_in:g} m run-in; vehicle "
+            f"{html.escape(sc.resolved_vehicle().name)}, load {sc.load or 'nominal'}.</p>")
+
+
+POSITION_LABELS = {"centre": "body centre", "pivot1": "pivot 1", "pivot2": "pivot 2"}
+
+
+def full_model_sections(summaries: dict) -> dict:
+    """Report sections of full 3-D runs (``summaries``: label -> :func:`full_run_summary`):
+    wear (Tγ per wheel, mean and RMS, with and without spin), safety (Y/Q, ΔQ/Q, Y, ΣY per
+    wheel), 3-axis N_MV and Sperling at the three positions, lateral accelerations."""
+    full = {k: s for k, s in summaries.items() if s.get("model") == "full"}
+    if not full:
+        return {}
+    wear, safety, comfort, lateral = [], [], [], []
+    for k, s in full.items():
+        w = s["wear"]
+        spin = w.get("t_gamma_spin", {})
+        for i, wheel in enumerate(w["wheels"]):
+            wear.append([k, wheel, w["t_gamma"]["mean_N"][i], w["t_gamma"]["rms_N"][i],
+                         spin["mean_N"][i] if spin else float("nan"),
+                         spin["rms_N"][i] if spin else float("nan")])
+        sf = s["safety"]
+        for i, wheel in enumerate(sf["wheels"]):
+            axle = sf["max_abs_wheelset_lateral_force_N"][i // 2]
+            safety.append([k, wheel, sf["max_abs_Y_over_Q"][i],
+                           sf["max_wheel_unloading_dQ_over_Q"][i], sf["max_abs_Y_N"][i],
+                           axle, s["max_wheelset_lateral_displacement_m"][i // 2] * 1e3])
+        for pos, c in s["comfort"]["positions"].items():
+            comfort.append([k, POSITION_LABELS.get(pos, pos), c["nmv"], c["nmv_vertical"],
+                            c["nmv_windows"], c["sperling_z"], c["sperling_y"]])
+        lateral.append([k, s["carbody_rms_acceleration_y_m_s2"],
+                        *s["carbody_rms_acceleration_y_pivots_m_s2"],
+                        *s["bogie_rms_acceleration_y_m_s2"],
+                        s["max_abs_uncompensated_lateral_acceleration_m_s2"]])
+    return {
+        "Wear (Elkins wear number Tγ)": [
+            table(wear, ["run", "wheel", "Tγ mean (N)", "Tγ RMS (N)", "with spin: mean (N)",
+                         "with spin: RMS (N)"]),
+            "<p>Tγ = T_x·γ_x + T_y·γ_y (+ M_z·ω_z with spin) of the tread and flange contacts "
+            "of each wheel (seed 001 §3.2), over the evaluated length.</p>"],
+        "Safety (Y/Q, ΔQ/Q)": [table(safety, [
+            "run", "wheel", "max |Y/Q|", "max ΔQ/Q", "max |Y| (N)",
+            "max |ΣY| of its wheelset (N)", "max |y| of its wheelset (mm)"])],
+        "Comfort, three axes (seed 001 Table 7 positions)": [
+            table(comfort, ["run", "position", "N_MV (x, y, z)", "N_MV vertical part",
+                            "5 s windows", "Sperling Wz", "Sperling Wy"]),
+            "<p>EN 12299 simplified method: Wd on x and y, Wb on z, 95th percentile of 5 s "
+            "RMS values; nan when the record is shorter than 5 s.</p>"],
+        "Lateral accelerations": [table(lateral, [
+            "run", "carbody centre RMS a_y (m/s²)", "pivot 1", "pivot 2",
+            "bogie 1 RMS a_y (m/s²)", "bogie 2", "max |a_q| (m/s²)"])],
+    }
 
 
 def _simulate_with_progress(scenario: Scenario, label: str, show: bool):
@@ -101,13 +176,8 @@ def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress:
     spec = [[k, name, c["peak_frequency_Hz"], c["band_rms"]]
             for k, s in summaries.items() for name, c in _acceleration_spectra(s)]
     band = main["spectra"]["band_Hz"]
-    measured = sc.measured_track()
-    track = (f"the measured track {measured.name}" if measured is not None
-             else f"{sc.track} (seed {sc.seed})")
     sections = {
-        "Scenario": [f"<p>{sc.speed_kmh:g} km/h on {html.escape(track)}, {sc.length:g} m after "
-                     f"a {sc.run_in:g} m run-in; vehicle "
-                     f"{sc.resolved_vehicle().name}, load {sc.load or 'nominal'}.</p>"],
+        "Scenario": [scenario_text(sc)],
         "Ride and safety": [table(ride, [
             "primary damper", "carbody centre RMS a_z (m/s²)", "pivot 1", "pivot 2",
             "bogie 1 RMS a_z (m/s²)", "N_MV vertical part", "Sperling Wz", "max ΔQ/Q",
@@ -123,6 +193,11 @@ def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress:
                     spectra_figure(spectra, out)],
         "Figures": pngs,
     }
+    full = full_model_sections(summaries)
+    if full:
+        full_runs = {k: ds for k, ds in runs.items() if ds.attrs.get("model") == "full"}
+        sections.update(full)
+        sections["Full-model figures"] = full_model_figures(full_runs, out)
     if extra_sections is not None:
         sections.update(extra_sections(summaries))
     write_report(out / "report.html", title, sections)

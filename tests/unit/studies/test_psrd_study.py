@@ -1,9 +1,13 @@
 """Study ``psrd`` at smoke size: physics from outside the code, the seed's values in the report,
 resume, and the CLI."""
 
+import html as htmllib
+import json
 import re
 
+import numpy as np
 import pytest
+import xarray as xr
 from typer.testing import CliRunner
 
 from railregen.cli import app
@@ -41,14 +45,26 @@ def test_report_is_self_contained_and_states_the_seed(smoke):
     assert srcs and all(s.startswith("data:image/png;base64,") for s in srcs)
     for seed_value in ("45.27", "21.6", "1.96620", "≈ 996 / 450"):
         assert seed_value in text
-    for missing in ("wear index", "curved tracks", "full N_MV"):
-        assert missing in text
+    # seed 001 Table 7 of the smoke's tracks 1 and 7 (conventional centre and pivot 1 of
+    # track 1, PSRD pivot 1 of track 1 and pivot 2 of track 7), and Table 8 track 1
+    for seed_value in ("1.96648", "1.98116", "1.98039", "2.00861", "45.28"):
+        assert seed_value in text
+    for section in ("Seed 001 Table 7: N_MV on tracks 1–7 (3-D model)",
+                    "Wear index (seed 001 Figs 21–23)",
+                    "Power per damper on tracks 1–7 (seed 001 Table 8 / Fig. 26)"):
+        assert f"<h2>{htmllib.escape(section)}</h2>" in text
+    # what the 3-D model made available is no longer listed as missing; the speed phases are
+    na = text.split("<h2>Not yet available</h2>")[1].split("<h2>")[0]
+    assert "acceleration and deceleration" in na
+    for available in ("curved tracks", "full N_MV", "Figs 21–23: Elkins"):
+        assert available not in na
+    assert "Acceleration and deceleration phases (Figs 22–23): not yet available" in text
 
 
 def test_second_run_executes_nothing_new(smoke):
     first = smoke("psrd")
     again = run_study("psrd", first.out, "smoke", workers=0, progress=False)
-    assert (again.executed, again.skipped, again.fast_path_computed) == (0, 4, 0)
+    assert (again.executed, again.skipped, again.fast_path_computed) == (0, 8, 0)
     assert again.figures["psrd"][350.0]["mean_output_power_W"] == \
         first.figures["psrd"][350.0]["mean_output_power_W"]
 
@@ -59,7 +75,7 @@ def test_cli(smoke):
     res = runner.invoke(app, ["study", "psrd", "--size", "smoke", "--workers", "0",
                               "--out", str(out)])
     assert res.exit_code == 0, res.output
-    assert "ran 0 time-domain runs, skipped 4" in res.output
+    assert "ran 0 time-domain runs, skipped 8" in res.output
     res = runner.invoke(app, ["study", "wear", "--out", str(out)])
     assert res.exit_code == 2
     assert "unknown study" in res.output and "load-design" in res.output
@@ -75,3 +91,49 @@ def test_bad_size_and_name(tmp_path):
     with pytest.raises(RailregenInputError, match="unknown study.*herd"):
         run_study("comfort", tmp_path)
     assert not any(tmp_path.iterdir())      # nothing written
+
+
+def test_tracks_part_3d_model(smoke):
+    """The 3-D part: both dampers on tracks 1 and 7 (smoke: 30 m after 5 m)."""
+    r = smoke("psrd")
+    tracks = r.figures["tracks"]
+    assert set(tracks) == {"linear", "psrd"}
+    for damper in ("linear", "psrd"):
+        assert set(tracks[damper]) == {"c1", "straight"}
+        a, b = tracks[damper]["c1"], tracks[damper]["straight"]
+        # seed 001 Table 5 track 1 (preset c1) starts with 500 m of straight: at smoke size the
+        # whole run is on it, so it must equal track 7 (the same rails) to round-off
+        np.testing.assert_allclose(a["t_gamma_rms_N"], b["t_gamma_rms_N"], rtol=1e-9)
+        assert abs(a["mean_input_power_W"] / b["mean_input_power_W"] - 1) < 1e-9
+        assert a["max_uncompensated_m_s2"] < 1e-9
+        assert len(a["t_gamma_rms_N"]) == 8
+        # the wear number is a dissipated power per metre: positive, and a few N on a straight
+        assert all(0.05 < x < 100 for x in a["t_gamma_rms_N"])
+        assert 0 < a["max_Y_over_Q"] < 0.8            # EN 14363 limit 0.8 (flange climb)
+    for curve, d in tracks["psrd"].items():
+        # regenerated below input and below the ideal conversion η_V·η_M·R_B/(R_in+R_B)
+        assert 0 < d["efficiency"] < 0.45125, curve
+        assert len(d["dampers"]) == 8
+        assert tracks["linear"][curve]["mean_output_power_W"] == 0.0
+        assert tracks["linear"][curve]["mean_input_power_W"] > 0
+
+
+def test_tracks_wear_from_the_dataset(smoke):
+    """Second method: Tγ RMS per wheel recomputed with numpy from the runs' NetCDF files."""
+    r = smoke("psrd")
+    folder = r.out / "tracks"
+    from railregen.sweep.store import read_table
+
+    t = read_table(folder)
+    assert (t["status"] == "ok").all() and len(t) == 4
+    for _, row in t.iterrows():
+        with xr.open_dataset(folder / "runs" / f"{row['run']}.nc", engine="h5netcdf") as ds:
+            w = ds["time"].values >= ds.attrs["evaluation_start_s"] - 1e-12
+            tg = ds["wheel_t_gamma"].values[w]
+        expected = np.sqrt((tg**2).mean(axis=0))
+        got = r.figures["tracks"][row["primary_damper"]][row["curve"]]["t_gamma_rms_N"]
+        np.testing.assert_allclose(got, expected, rtol=1e-12)
+        # the sweep's KPI column: mean over the 8 wheels
+        np.testing.assert_allclose(row["t_gamma_rms_N"], expected.mean(), rtol=1e-12)
+        s = json.loads((folder / "runs" / f"{row['run']}.json").read_text())
+        assert s["model"] == "full" and s["speed_kmh"] == pytest.approx(350.0)
