@@ -49,7 +49,13 @@ from railregen.vehicle.full import (
     track_tables,
     traction_torques,
 )
-from railregen.vehicle.run import profile_attrs, profile_channels, profile_time, v_mean
+from railregen.vehicle.run import (
+    damper_variables,
+    profile_attrs,
+    profile_channels,
+    profile_time,
+    v_mean,
+)
 
 TRACK_TABLE_DT = 0.01
 """Time step of the track-geometry tables [s] (curvature and cant are piecewise linear in
@@ -401,9 +407,6 @@ def integrate_full(sc: Scenario, sysd: dict, t_out: np.ndarray, z0: np.ndarray |
     return np.concatenate(parts_z), np.concatenate(parts_y), np.concatenate(parts_e), stats
 
 
-STANDARD_DAMPER_OUTPUTS = ("force", "p_cap", "p_rod", "p_line", "p_accumulator", "omega",
-                           "current", "voltage_load", "power_in", "power_out")
-STANDARD_DAMPER_ENERGIES = ("power_in", "power_out")
 WHEELS = tuple(f"wheelset{j + 1}.{side}" for j in range(4) for side in ("left", "right"))
 POINTS = ("left_tread", "right_tread", "left_flange", "right_flange")
 
@@ -479,23 +482,7 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
     ds["qddot"] = (("time", "dof"), acc, {"long_name": "acceleration"})
     _carbody_floor(ds, Z, acc, geom, v, sysd, t_out)
     _traction_variables(ds, sysd, vel, accel, acc)
-    x0, _ = lay["damper_x"]
-    v0, _ = lay["damper_v"]
-    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
-    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
-    o0, _ = lay["damper_outputs"]
-    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
-    full = sc.outputs == "full"
-    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
-        if full or name in STANDARD_DAMPER_OUTPUTS:
-            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
-                                    {"units": unit, "long_name": desc})
-    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
-    for j in range(N_POW):
-        name = L.OUTPUTS[L.POWER_FIRST + j][0]
-        if full or name in STANDARD_DAMPER_ENERGIES:
-            ds[f"damper_energy_{name}"] = (("time", "damper"), epow[:, :, j].copy(),
-                                           {"units": "J"})
+    damper_variables(ds, Y, E, lay, nd, sc.outputs)
     _contact_variables(ds, Y, lay, sysd, geom)
     ds.attrs.update({
         "railregen_version": __version__,

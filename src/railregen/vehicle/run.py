@@ -321,23 +321,7 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
     c0, nc = lay["contact_force"]
     ds["wheel_load"] = (("time", "contact"), Y[:, c0:c0 + nc].copy(), {"units": "N"})
     ds["wheel_load_static"] = ("contact", geom.contact_static, {"units": "N"})
-    x0, _ = lay["damper_x"]
-    v0, _ = lay["damper_v"]
-    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
-    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
-    o0, _ = lay["damper_outputs"]
-    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
-    full = sc.outputs == "full"
-    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
-        if full or name in STANDARD_DAMPER_OUTPUTS:
-            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
-                                    {"units": unit, "long_name": desc})
-    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
-    for j in range(N_POW):
-        name = L.OUTPUTS[L.POWER_FIRST + j][0]
-        if full or name in STANDARD_DAMPER_ENERGIES:
-            ds[f"damper_energy_{name}"] = (("time", "damper"),
-                                           epow[:, :, j].copy(), {"units": "J"})
+    damper_variables(ds, Y, E, lay, nd, sc.outputs)
     ds["rail_work"] = ("time", E[:, nd * N_POW].copy(), {"units": "J"})
     ds["stored_energy"] = ("time", stored, {"units": "J"})
     track = sysd["track_layer"]
@@ -359,6 +343,33 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
         **profile_attrs(sc, sysd["profile"]),
     })
     return ds
+
+
+def damper_variables(ds: xr.Dataset, Y, E, lay: dict, nd: int, outputs: str) -> None:
+    """Every damper's displacement, velocity, output channels and integrated powers.
+
+    ``lay`` is the model's output layout (``damper_x``, ``damper_v``, ``damper_outputs``; the
+    damper powers first in ``E``); ``outputs`` is ``Scenario.outputs``: ``"standard"`` keeps
+    :data:`STANDARD_DAMPER_OUTPUTS` and :data:`STANDARD_DAMPER_ENERGIES`, ``"full"`` all.
+    Shared by the vertical and the 3-D model.
+    """
+    x0, _ = lay["damper_x"]
+    v0, _ = lay["damper_v"]
+    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
+    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
+    o0, _ = lay["damper_outputs"]
+    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
+    full = outputs == "full"
+    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
+        if full or name in STANDARD_DAMPER_OUTPUTS:
+            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
+                                    {"units": unit, "long_name": desc})
+    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
+    for j in range(N_POW):
+        name = L.OUTPUTS[L.POWER_FIRST + j][0]
+        if full or name in STANDARD_DAMPER_ENERGIES:
+            ds[f"damper_energy_{name}"] = (("time", "damper"),
+                                           epow[:, :, j].copy(), {"units": "J"})
 
 
 def _track_variables(ds: xr.Dataset, Z, Y, E, lay, geom, nd: int) -> None:
