@@ -37,14 +37,7 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
     t = ds["time"].values[w]
     fs = (t.size - 1) / (t[-1] - t[0])
     cfg = json.loads(ds.attrs["config"])
-    dampers = []
-    for i, name in enumerate(ds["damper"].values):
-        st = damper_power_stats(
-            t, ds["damper_velocity"].values[w, i], ds["damper_force"].values[w, i],
-            ds["damper_power_in"].values[w, i], ds["damper_power_out"].values[w, i],
-            ds["damper_energy_power_in"].values[w, i], ds["damper_energy_power_out"].values[w, i],
-            ds["distance"].values[w])
-        dampers.append({"name": str(name), "type": ds.attrs["damper_types"][i], **st})
+    dampers = damper_summaries(ds, w)
     comfort = {}
     for label in ("centre", "pivot1", "pivot2"):
         a = ds[f"carbody_acceleration_{label}"].values[w]
@@ -146,6 +139,21 @@ def _nan_safe(fn, *args, **kw):
         return None
 
 
+def damper_summaries(ds: xr.Dataset, w: slice) -> list[dict]:
+    """Per damper over the evaluation window ``w``: name, type and
+    :func:`railregen.analysis.power.damper_power_stats` (both models)."""
+    t = ds["time"].values[w]
+    out = []
+    for i, name in enumerate(ds["damper"].values):
+        st = damper_power_stats(
+            t, ds["damper_velocity"].values[w, i], ds["damper_force"].values[w, i],
+            ds["damper_power_in"].values[w, i], ds["damper_power_out"].values[w, i],
+            ds["damper_energy_power_in"].values[w, i], ds["damper_energy_power_out"].values[w, i],
+            ds["distance"].values[w])
+        out.append({"name": str(name), "type": ds.attrs["damper_types"][i], **st})
+    return out
+
+
 def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
     """Summary of a full 3-D run (:func:`railregen.vehicle.full_run.simulate_full`).
 
@@ -161,14 +169,7 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
     t = ds["time"].values[w]
     fs = (t.size - 1) / (t[-1] - t[0])
     cfg = json.loads(ds.attrs["config"])
-    dampers = []
-    for i, name in enumerate(ds["damper"].values):
-        st = damper_power_stats(
-            t, ds["damper_velocity"].values[w, i], ds["damper_force"].values[w, i],
-            ds["damper_power_in"].values[w, i], ds["damper_power_out"].values[w, i],
-            ds["damper_energy_power_in"].values[w, i], ds["damper_energy_power_out"].values[w, i],
-            ds["distance"].values[w])
-        dampers.append({"name": str(name), "type": ds.attrs["damper_types"][i], **st})
+    dampers = damper_summaries(ds, w)
     comfort = {}
     for label in ("centre", "pivot1", "pivot2"):
         ax = ds[f"carbody_acceleration_x_{label}"].values[w]
