@@ -7,10 +7,15 @@ from typing import Annotated, Literal
 
 import numpy as np
 import yaml
-from pydantic import field_validator
+from pydantic import SerializeAsAny, field_validator
 
 from railregen.config.damper import DamperConfig, _Model, _q, load_damper
 from railregen.config.errors import validate
+from railregen.config.full_vehicle import (
+    FullVehicleConfig,
+    full_vehicle_from_dict,
+    load_full_vehicle,
+)
 from railregen.config.track_layer import (
     RIGID,
     TRACK_LAYER_PRESETS,
@@ -74,7 +79,7 @@ class Scenario(_Model):
     distance along the profile (docs/vehicle.md "Speed profiles"); ``speed_kmh`` is not used.
     """
 
-    vehicle: str | VehicleConfig = "crh380a"
+    vehicle: str | SerializeAsAny[VehicleConfig] = "crh380a"
     load: Literal["tare", "seated", "laden", "crush"] | None = None
     primary_damper: str | DamperConfig = "linear"
     secondary_damper: str | DamperConfig = "linear-secondary"
@@ -162,14 +167,13 @@ class Scenario(_Model):
     def resolved_full_vehicle(self):
         """The 3-D vehicle (:class:`~railregen.config.full_vehicle.FullVehicleConfig`) with the
         load case applied; ``vehicle: crh380a`` maps to the ``crh380a-full`` preset."""
-        from railregen.config.full_vehicle import FullVehicleConfig, load_full_vehicle
-
         v = self.vehicle
         if not isinstance(v, FullVehicleConfig):
             if isinstance(v, VehicleConfig):
                 raise RailregenInputError(
                     f"vehicle = {v.name!r}: the full model needs a 3-D vehicle (allowed: the "
-                    f"crh380a-full preset or a YAML file of FullVehicleConfig fields)")
+                    f"crh380a-full preset, a YAML file or a mapping of FullVehicleConfig "
+                    f"fields)")
             v = load_full_vehicle(v)
         return v.with_load(self.load)
 
@@ -242,6 +246,11 @@ def scenario_from_dict(data: dict) -> Scenario:
         # validated on its own so that a bad value reads ``track_model.<field> = …: … (allowed
         # range …)`` rather than the error of the union's ``str`` branch
         data = {**data, "track_model": track_layer_from_dict(data["track_model"])}
+    if isinstance(data, dict) and data.get("model") == "full" and isinstance(data.get("vehicle"),
+                                                                             dict):
+        # a mapping of the 3-D vehicle's fields (a sweep's ``vehicle.<field>`` axis expands the
+        # preset into one): validated as such, so that a bad value names ``vehicle.<field>``
+        data = {**data, "vehicle": full_vehicle_from_dict(data["vehicle"])}
     sc = validate(Scenario, data)
     if sc.model == "full":
         sc.resolved_full_vehicle()

@@ -47,6 +47,7 @@ from pydantic import BaseModel, Field, model_validator
 
 from railregen.config.damper import _Model, load_damper
 from railregen.config.errors import validate
+from railregen.config.full_vehicle import load_full_vehicle
 from railregen.config.scenario import CURVE_NAMES, Scenario, scenario_from_dict
 from railregen.config.vehicle import load_vehicle
 from railregen.errors import RailregenInputError
@@ -61,7 +62,10 @@ HASH_LENGTH = 16
 PRESET_LOADERS = {"primary_damper": load_damper, "secondary_damper": load_damper,
                   "vehicle": load_vehicle}
 """Scenario fields that may hold a preset name; a dotted axis below them (e.g.
-``primary_damper.generator.load_resistance``) first expands the preset into its mapping."""
+``primary_damper.generator.load_resistance``) first expands the preset into its mapping. For
+a full-model scenario (``model: full``) ``vehicle`` expands the 3-D vehicle
+(:func:`railregen.config.full_vehicle.load_full_vehicle`), so ``vehicle.yaw_damping`` is an
+axis too."""
 
 MAX_POINTS = 100_000
 """Largest grid a sweep may expand to."""
@@ -222,7 +226,9 @@ def _field_models(annotation) -> tuple[list[type[BaseModel]], bool]:
         if origin is Annotated:
             stack.append(typing.get_args(a)[0])
         elif isinstance(a, type) and issubclass(a, BaseModel):
-            models.append(a)
+            # and its subclasses: ``vehicle`` holds a VehicleConfig or, for the full model,
+            # a FullVehicleConfig
+            models += [a, *a.__subclasses__()]
         elif origin is dict or a is dict or a is Any:
             free = True
         elif origin is not None:
@@ -276,7 +282,10 @@ def apply_axis(data: dict, path: str, value) -> None:
         if cur is None and i == 0 and part in Scenario.model_fields:
             cur = _default_of(part)
         if isinstance(cur, str) and i == 0 and part in PRESET_LOADERS:
-            cur = PRESET_LOADERS[part](cur).model_dump()
+            load = PRESET_LOADERS[part]
+            if part == "vehicle" and data.get("model") == "full":
+                load = load_full_vehicle     # the 3-D vehicle (crh380a -> crh380a-full)
+            cur = load(cur).model_dump()
         elif isinstance(cur, BaseModel):
             cur = cur.model_dump()
         elif cur is None:

@@ -126,3 +126,44 @@ def test_report_shows_the_full_model_columns(full_sweep):
     for header in ("N_MV (x, y, z)", "Tγ RMS, mean of wheels (N)", "max |Y/Q|",
                    "carbody RMS a_y (m/s²)"):
         assert f"<th>{htmllib.escape(header)}</th>" in comfort
+
+
+def test_vehicle_axis_of_the_full_model():
+    """A ``vehicle.<field>`` axis of a full-model sweep expands the 3-D preset (crh380a ->
+    crh380a-full), so 3-D-only fields are axes; the point's scenario keeps every field of the
+    3-D vehicle through its JSON (the configuration the results carry)."""
+    from railregen.config.full_vehicle import FullVehicleConfig, load_full_vehicle
+    from railregen.sweep.spec import expand
+
+    preset = load_full_vehicle("crh380a")
+    spec = sweep_from_dict({
+        "base": {"model": "full", "length": 300, "run_in": 20},
+        "axes": {"vehicle.yaw_damping": [preset.yaw_damping, 0.5 * preset.yaw_damping],
+                 "vehicle.carbody_mass": [preset.carbody_mass, 40000.0]},
+        "zip": [["vehicle.yaw_damping", "vehicle.carbody_mass"]]})
+    points = expand(spec)
+    assert all(p.valid for p in points) and len(points) == 2
+    first, second = (p.scenario.resolved_full_vehicle() for p in points)
+    assert isinstance(first, FullVehicleConfig)
+    # the unchanged point is the preset (its hash differs from naming it, as for an expanded
+    # damper preset: the scenario's own fields are part of the hash)
+    assert first == preset
+    assert second.yaw_damping == 0.5 * preset.yaw_damping and second.carbody_mass == 40000.0
+    assert second.secondary_lateral_damping == preset.secondary_lateral_damping
+    assert points[0].run_hash != points[1].run_hash
+    again = scenario_from_dict(json.loads(points[1].config_json))
+    assert again.resolved_full_vehicle() == second
+
+
+def test_vehicle_mapping_errors_name_the_field():
+    from railregen.config.full_vehicle import load_full_vehicle
+    from railregen.errors import RailregenInputError
+
+    data = load_full_vehicle("crh380a").model_dump()
+    with pytest.raises(RailregenInputError, match=r"vehicle\.yaw_damping = -1"):
+        scenario_from_dict({"model": "full", "vehicle": {**data, "yaw_damping": -1.0}})
+    with pytest.raises(RailregenInputError, match=r"sweep\.axes\.vehicle\.yaw_dampng"):
+        sweep_from_dict({"base": {"model": "full"}, "axes": {"vehicle.yaw_dampng": [1.0]}})
+    # the vertical model's vehicle has no 3-D fields
+    with pytest.raises(RailregenInputError, match="vehicle"):
+        scenario_from_dict({"vehicle": data})
