@@ -16,8 +16,14 @@ tracks of seed 001 Table 5 (R = 3000–12 000 m and straight, preset ``c1``..``c
 and pivot 2 beside seed 001 Table 7, the Elkins wear number Tγ RMS per wheel (Fig. 21, constant
 speed), the power of every primary damper per track (Table 8 / Fig. 26), Y/Q and ΔQ/Q.
 
-Not yet available (listed in the report): the wear index under acceleration and deceleration
-(Figs 22–23; hook :data:`PHASES` / :func:`phase_specs`) and the measured line.
+The speed phases (``phases``, Figs 22–23): the 3-D model on track 7 (straight) with both dampers
+under a uniform acceleration that ends at ``tracks_speed_kmh`` and a uniform deceleration that
+starts from it (``phase_rate_m_s2``; the seed prints no rate), with the traction or braking
+torques on the axles of the CRH380A motor car (docs/full_model.md "Speed profiles"). Tγ RMS per
+wheel in each phase beside the constant-speed run of the track part, the longitudinal creep
+force and the tractive effort.
+
+Not yet available (listed in the report): the measured line.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from railregen.io import write_json
 from railregen.studies import seeds
 from railregen.studies.common import (
     StudyRunner,
@@ -76,10 +83,21 @@ SEED001_TABLE8 = {"c1": 0.4528, "c2": 0.4528, "c3": 0.4528, "c4": 0.4528, "c5": 
 
 TABLE7_DAMPER = {"linear": "conventional", "psrd": "psrd"}
 
-PHASES = ("constant",)
-"""Speed phases of the wear index that the study runs (seed 001 Fig. 21). Hook for Figs 22–23:
-when the scenario has a speed profile, add ``"acceleration"`` and ``"deceleration"`` here and
-their sweep in :func:`phase_specs`; the report lists them as not yet available until then."""
+PHASES = ("constant", "accelerating", "decelerating")
+"""Speed phases of the wear index (seed 001 Figs 21, 22, 23), named as
+:data:`railregen.vehicle.summary.PHASES`, each with its own sweep (:func:`phase_specs`): at
+constant speed the motors supply the running resistance (F = R). Beside them the report shows
+``free-rolling``, the straight run of the track part (constant speed without a profile: no
+tractive effort, docs/full_model.md)."""
+
+PHASE_ROWS = ("free-rolling", *PHASES)
+
+PHASE_FIGURES = {"free-rolling": "Fig. 21", "constant": "Fig. 21", "accelerating": "Fig. 22",
+                 "decelerating": "Fig. 23"}
+
+PHASE_MARGIN_M = 50.0
+"""The profile's uniform part runs this far past the evaluated length, so that the vehicle's
+last samples are still in the phase (the wheelsets lead the reference point) [m]."""
 
 
 @dataclass(frozen=True)
@@ -103,6 +121,8 @@ class PsrdSize:
     tracks_length_m: float = 1700.0
     tracks_run_in_m: float = 300.0
     creep_law: str = "shen-hedrick-elkins"
+    phases: bool = True
+    phase_rate_m_s2: float = 0.3
 
 
 SIZES = {
@@ -115,7 +135,10 @@ SIZES = {
 """``full`` (2 km per speed, as the demo: 4–9 N_MV windows; 3-D: 1.7 km of each track after
 300 m, i.e. the last 200 m of straight, the transition and 1.0–1.2 km of the curve, 3 N_MV
 windows), ``quick`` (500 m: at least one 5 s N_MV window at 350 km/h) and ``smoke`` (CI: two
-speeds, 100 m, no N_MV; 3-D: tracks 1 and 7, 30 m after 5 m, all on the first straight)."""
+speeds, 100 m, no N_MV; 3-D: tracks 1 and 7, 30 m after 5 m, all on the first straight). The
+speed phases (``phases``) run the 3-D part's length and run-in on the straight: at the full size
+a uniform 0.3 m/s² from 326 to 350 km/h and back, 330–349 km/h over the evaluated part (the rate
+is assumed: seed 001 prints none)."""
 
 
 def tracks_spec(size: PsrdSize) -> dict:
@@ -133,11 +156,38 @@ def tracks_spec(size: PsrdSize) -> dict:
     }
 
 
+def phase_speeds(size: PsrdSize, phase: str) -> tuple[float, float]:
+    """Start and end speed [m/s] of the uniform profile of a speed phase: it reaches (or leaves)
+    ``tracks_speed_kmh`` after ``run_in + length + PHASE_MARGIN_M`` of travel at
+    ``phase_rate_m_s2``, ``v_low² = v_top² − 2·a·s`` (constant acceleration)."""
+    top = size.tracks_speed_kmh / 3.6
+    s = size.tracks_run_in_m + size.tracks_length_m + PHASE_MARGIN_M
+    low = float(np.sqrt(top**2 - 2.0 * size.phase_rate_m_s2 * s))
+    return {"constant": (top, top), "accelerating": (low, top)}.get(phase, (top, low))
+
+
 def phase_specs(size: PsrdSize) -> dict:
-    """Sweeps of the acceleration / deceleration phases of the wear index (seed 001 Figs
-    22–23), by phase name. Empty: the vehicle runs at constant speed only (hook, see
-    :data:`PHASES`)."""
-    return {}
+    """Sweeps of the speed phases of the wear index (seed 001 Figs 21–23), by phase name: both
+    dampers on track 7 (straight, the rails of the track part) under a uniform speed ramp
+    (:func:`phase_speeds`) or at constant speed, with the traction or braking torques of the
+    profile's tractive effort F = m·a + R."""
+    if not size.phases:
+        return {}
+    out = {}
+    s_end = size.tracks_run_in_m + size.tracks_length_m + PHASE_MARGIN_M
+    for phase in PHASES:
+        v0, v1 = phase_speeds(size, phase)
+        profile = ({"kind": "constant", "speed": v0} if phase == "constant" else
+                   {"kind": "table", "distance": [0.0, s_end], "speed": [v0, v1]})
+        spec = tracks_spec(size)
+        spec["name"] = f"psrd study (seed 001): 3-D model, straight, {phase}, linear vs PSRD"
+        spec["description"] = (f"CRH380A 3-D model, track 7 (straight), {3.6 * v0:.4g} → "
+                               f"{3.6 * v1:.4g} km/h at {size.phase_rate_m_s2:g} m/s²; the rails "
+                               "of the track part.")
+        spec["base"] = {**spec["base"], "curve": "straight", "speed_profile": profile}
+        spec["axes"] = {"primary_damper": list(reversed(DAMPERS))}
+        out[phase] = spec
+    return out
 
 
 def sweep_spec(size: PsrdSize) -> dict:
@@ -246,6 +296,92 @@ def _collect_tracks(part) -> dict:
             "max_uncompensated_m_s2": num(s["max_abs_uncompensated_lateral_acceleration_m_s2"]),
             "wall_time_s": num(s.get("sweep", {}).get("worker_wall_time_s", s["wall_time_s"])),
         }
+    return out
+
+
+PHASE_BLOCK_S = 0.1
+"""Block length of the Tγ time history kept for the phase figures (block means) [s]."""
+
+
+def phase_extras(nc_path: Path) -> dict:
+    """What the phase report takes from a finished 3-D run's Dataset, over the evaluated part:
+    the profile's speed range, the mean demanded tractive force ``F = m·a + R`` and running
+    resistance R, the mean longitudinal creep force per wheelset (all contact points: the rail
+    on the wheelset, +forward) and the Tγ history of every wheel as block means of
+    :data:`PHASE_BLOCK_S` against travelled distance (seed 001 Figs 22a / 23a)."""
+    import xarray as xr
+
+    from railregen.vehicle.summary import evaluation_slice
+
+    with xr.open_dataset(nc_path, engine="h5netcdf") as ds:
+        w = evaluation_slice(ds)
+        t = ds["time"].values[w]
+        n = max(1, int(round(PHASE_BLOCK_S / (t[1] - t[0]))))
+        m = (t.size // n) * n
+
+        def blocks(a):
+            return a[:m].reshape(m // n, n, *a.shape[1:]).mean(axis=1)
+
+        def mean(name):   # constant-speed runs have no profile channels
+            return float(ds[name].values[w].mean()) if name in ds else float("nan")
+
+        tg = ds["wheel_t_gamma"].values[w]
+        speed = (ds["speed"].values[w] if "speed" in ds
+                 else np.full(t.size, float(ds.attrs["speed_m_s"])))
+        return {
+            "speed_range_kmh": [float(3.6 * speed.min()), float(3.6 * speed.max())],
+            "mean_acceleration_m_s2": mean("longitudinal_acceleration") if "speed" in ds else 0.0,
+            "mean_tractive_force_N": mean("tractive_force"),
+            "mean_running_resistance_N": mean("running_resistance"),
+            "mean_creep_force_long_N": [float(x) for x in
+                                        ds["contact_creep_force_long"].values[w].sum(axis=2)
+                                        .mean(axis=0)],
+            "history": {"distance_m": [float(x) for x in blocks(ds["distance"].values[w])],
+                        "speed_kmh": [float(x) for x in blocks(3.6 * speed)],
+                        "t_gamma_N": blocks(tg).T.tolist()},
+        }
+
+
+def _phase_extras_cached(part, run_hash: str) -> dict:
+    path = part.folder / "extras" / f"{run_hash}.phase.json"
+    if path.is_file():
+        import json
+
+        return json.loads(path.read_text())
+    data = phase_extras(part.folder / "runs" / f"{run_hash}.nc")
+    write_json(data, path)
+    return data
+
+
+def _collect_phases(phase_parts: dict, tracks_part, size: PsrdSize) -> dict:
+    """Per phase (:data:`PHASE_ROWS`) and damper: Tγ per wheel (RMS and mean, with and without
+    spin) over the evaluated part, from ``summary["wear"]["phases"][phase]``, and
+    :func:`phase_extras`. ``free-rolling`` is the straight run of the track part (same rails,
+    same window, no tractive effort)."""
+    out: dict = {}
+    parts = dict(phase_parts)
+    if tracks_part is not None and "straight" in size.tracks:
+        parts = {"free-rolling": tracks_part, **parts}
+    for phase, part in parts.items():
+        for r in part.rows(extras=False):
+            row, s = r["row"], r["summary"]
+            if phase == "free-rolling" and str(row["curve"]) != "straight":
+                continue
+            key = "constant" if phase == "free-rolling" else phase
+            entry = s["wear"]["phases"].get(key)
+            if entry is None:   # the window is not in the phase (a too-short size)
+                continue
+            tg = [num(x) for x in entry["t_gamma"]["rms_N"]]
+            x = _phase_extras_cached(part, row["run"])
+            out.setdefault(phase, {})[str(row["primary_damper"])] = {
+                "wheels": list(s["wear"]["wheels"]),
+                "duration_s": entry["duration_s"],
+                "t_gamma_rms_N": tg,
+                "t_gamma_mean_N": [num(v) for v in entry["t_gamma"]["mean_N"]],
+                "t_gamma_spin_rms_N": [num(v) for v in entry["t_gamma_spin"]["rms_N"]],
+                "t_gamma_rms_mean_N": float(np.mean(tg)),
+                **x,
+            }
     return out
 
 
@@ -609,10 +745,7 @@ def track_sections(tracks: dict, size: PsrdSize, part) -> dict:
             table(_wear_change_rows(tracks, size),
                   ["track", "PSRD vs conventional, mean", "smallest change of a wheel",
                    "largest", "wheels with lower Tγ under PSRD"]),
-            "<p><b>Acceleration and deceleration phases (Figs 22–23): not yet available</b> — "
-            "the vehicle runs at constant speed; the hook is <code>psrd.PHASES</code> / "
-            "<code>psrd.phase_specs</code> (a speed-profile sweep per phase, added when the "
-            "scenario has a speed profile).</p>"],
+            "<p>Acceleration and deceleration (Figs 22–23): next section.</p>"],
         "Power per damper on tracks 1–7 (seed 001 Table 8 / Fig. 26)": [
             table(_track_power_rows(tracks, size),
                   ["track", "PSRD RMS velocity (m/s)", "PSRD input, mean of 8 (W)",
@@ -631,18 +764,142 @@ def track_sections(tracks: dict, size: PsrdSize, part) -> dict:
     return sec
 
 
+def _phase_rows(phases: dict) -> list[list]:
+    rows = []
+    for phase in PHASE_ROWS:
+        for damper in DAMPERS:
+            d = phases.get(phase, {}).get(damper)
+            if d is not None:
+                lo, hi = d["speed_range_kmh"]
+                rows.append([f"{phase} ({PHASE_FIGURES[phase]})", damper, f"{lo:.1f} – {hi:.1f}",
+                             d["mean_acceleration_m_s2"], d["mean_tractive_force_N"] / 1e3,
+                             sum(d["mean_creep_force_long_N"]) / 1e3, *d["t_gamma_rms_N"],
+                             d["t_gamma_rms_mean_N"]])
+    return rows
+
+
+def _phase_change_rows(phases: dict) -> list[list]:
+    rows = []
+    for phase in PHASE_ROWS:
+        lin, ps = phases.get(phase, {}).get("linear"), phases.get(phase, {}).get("psrd")
+        if lin is None or ps is None:
+            continue
+        dev = [b / a - 1 if a > 0 else float("nan")
+               for a, b in zip(lin["t_gamma_rms_N"], ps["t_gamma_rms_N"], strict=True)]
+        rows.append([f"{phase} ({PHASE_FIGURES[phase]})",
+                     pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"] - 1, 2),
+                     pct(min(dev), 2), pct(max(dev), 2),
+                     f"{sum(1 for x in dev if x < 0)} of {len(dev)}"])
+    return rows
+
+
+def _phase_plots(phases: dict) -> list[str]:
+    present = [ph for ph in PHASES if ph in phases]
+    if not present:
+        return []
+    out = []
+    fig, axs = figure(len(present))
+    for ax, phase in zip(axs, present, strict=True):
+        for j, damper in enumerate(DAMPERS):
+            d = phases[phase].get(damper)
+            if d is None:
+                continue
+            h = d["history"]
+            ax.plot(h["distance_m"], h["t_gamma_N"][0], color=f"C{j}", lw=0.8,
+                    label=f"{damper}, {d['wheels'][0]}")
+        ax.set_xlabel("travelled distance (m)")
+        ax.set_ylabel(f"Tγ, {PHASE_BLOCK_S:g} s means (N)")
+        ax.set_title(f"wear index, {phase} (seed 001 {PHASE_FIGURES[phase]}a)", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    out.append(embed(fig))
+
+    fig, (a1, a2) = figure(2)
+    present = [ph for ph in PHASE_ROWS if ph in phases]
+    k = np.arange(len(present))
+    for j, damper in enumerate(DAMPERS):
+        a1.bar(k + (j - 0.5) * 0.4, [phases[ph][damper]["t_gamma_rms_mean_N"]
+                                     if damper in phases[ph] else 0.0 for ph in present],
+               0.4, label=damper, color=f"C{j}")
+    a1.set_xticks(k, [f"{ph}\n{PHASE_FIGURES[ph]}b" for ph in present], fontsize=8)
+    a1.set_ylabel("Tγ RMS, mean of 8 wheels (N)")
+    a1.set_title("wear index RMS per speed phase", fontsize=10)
+    a1.legend(fontsize=7)
+    a1.grid(alpha=0.3, axis="y")
+    wheels = next(d["wheels"] for dd in phases.values() for d in dd.values())
+    kw = np.arange(len(wheels))
+    for i, ph in enumerate(present):
+        d = phases[ph].get("psrd") or phases[ph].get("linear")
+        a2.plot(kw, d["t_gamma_rms_N"], "o-", color=f"C{i + 2}", label=ph, lw=1.0)
+    a2.set_xticks(kw, [w.replace("wheelset", "ws") for w in wheels], rotation=30, fontsize=7)
+    a2.set_ylabel("Tγ RMS (N)")
+    a2.set_title("distribution over the wheels (PSRD vehicle)", fontsize=10)
+    a2.legend(fontsize=7)
+    a2.grid(alpha=0.3)
+    out.append(embed(fig))
+    return out
+
+
+def phase_sections(phases: dict, size: PsrdSize, phase_parts: dict) -> dict:
+    """Report section of the speed phases: Tγ per wheel at constant speed, in acceleration and
+    in deceleration (seed 001 Figs 21–23), conventional against PSRD."""
+    from railregen.report.html import table
+
+    wheels = next((d["wheels"] for dd in phases.values() for d in dd.values()), [])
+    folders = ", ".join(f"<code>{p.folder.name}/</code>" for p in phase_parts.values())
+    text = (
+        f"<p>CRH380A 3-D model on track 7 (straight), {size.creep_law}, the rails of the track "
+        f"part; {size.tracks_length_m:g} m evaluated after {size.tracks_run_in_m:g} m. "
+        f"Acceleration and deceleration: a uniform {size.phase_rate_m_s2:g} m/s² ending at, or "
+        f"starting from, {size.tracks_speed_kmh:g} km/h, and constant {size.tracks_speed_kmh:g} "
+        f"km/h (sweep folders {folders}); free-rolling: the straight run of the track part, "
+        "at constant speed without a profile and so without tractive effort (what the other "
+        "tables of this report use). Seed 001 names the phases but not the rate; "
+        f"{size.phase_rate_m_s2:g} m/s² is assumed. The profile's tractive effort F = m·a + R "
+        "(R: running resistance, Davis, assumed coefficients) goes to the motored axles as "
+        "traction torque when positive and to the braked axles as brake torque when negative, "
+        "so the longitudinal creep force (the sum over all contacts) equals F: at constant "
+        "speed F = R; in deceleration at these speeds most of m·a is the running resistance "
+        "itself, and the wheels carry less longitudinal force than at constant speed.</p>")
+    return {"Wear index in the speed phases (seed 001 Figs 21–23)": [
+        text,
+        table(_phase_rows(phases),
+              ["phase", "damper", "speed over the evaluated part (km/h)", "mean a (m/s²)",
+               "mean F = m·a + R (kN)", "Σ longitudinal creep force (kN)",
+               *[f"Tγ RMS {w} (N)" for w in wheels], "mean of wheels (N)"]),
+        "<p>PSRD against conventional per phase (seed 001: the PSRD vehicle's wear index is "
+        "'slightly lower'; 'consistent wear index values … under varying conditions of "
+        "acceleration, constant speed, and deceleration', §4):</p>",
+        table(_phase_change_rows(phases),
+              ["phase", "PSRD vs conventional, mean", "smallest change of a wheel",
+               "largest", "wheels with lower Tγ under PSRD"]),
+        *_phase_plots(phases)]}
+
+
+def _seed_rows_phases(phases: dict) -> list[list]:
+    rows = []
+    for phase in PHASE_ROWS:
+        lin, ps = phases.get(phase, {}).get("linear"), phases.get(phase, {}).get("psrd")
+        if lin is None or ps is None:
+            continue
+        lo, hi = ps["speed_range_kmh"]
+        rows.append([f"{PHASE_FIGURES[phase]}b", f"wear index RMS, {phase}: PSRD vs "
+                     "conventional (mean of 8 wheels)", f"3-D, straight, {lo:.0f}–{hi:.0f} km/h",
+                     "slightly lower", pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"]
+                                           - 1, 2),
+                     f"conventional {fmt(lin['t_gamma_rms_mean_N'])} N"])
+    return rows
+
+
 NOT_AVAILABLE = [
-    ("Figs 22–23: wear index under acceleration and deceleration",
-     "the vehicle runs at constant speed; a speed-profile run is not yet available (hook: "
-     "psrd.PHASES / psrd.phase_specs). The constant-speed wear index (Fig. 21) is in the "
-     "3-D part"),
     ("the measured 5 km line of seed 001 (§3.4, Table 6)",
      "its irregularity is not published; the China HSR spectrum (TB/T 3352) stands in"),
 ]
 
 
 def write_report(runner: StudyRunner, part, data: dict, check: list[dict], record: dict,
-                 tracks_part=None, tracks: dict | None = None) -> Path:
+                 tracks_part=None, tracks: dict | None = None, phase_parts: dict | None = None,
+                 phases: dict | None = None) -> Path:
     from railregen.report.html import table
 
     size = runner.size
@@ -683,7 +940,8 @@ def write_report(runner: StudyRunner, part, data: dict, check: list[dict], recor
             f"model on the seven tracks of seed 001 Table 5 at {size.tracks_speed_kmh:g} km/h "
             f"(sections below).</p>"],
         "Seed 001 against railregen": [comparison_table(
-            _seed_rows(data, size) + (_seed_rows_3d(tracks, size) if tracks else []))],
+            _seed_rows(data, size) + (_seed_rows_3d(tracks, size) if tracks else [])
+            + (_seed_rows_phases(phases) if phases else []))],
         "Per speed": [table(rows, header),
                       "<p>N_MV: EN 12299 simplified method, vertical part only (Wb-weighted "
                       "z, 95th percentile of 5 s RMS values); nan when the record is shorter "
@@ -705,6 +963,8 @@ def write_report(runner: StudyRunner, part, data: dict, check: list[dict], recor
     }
     if tracks is not None:
         sections.update(track_sections(tracks, size, tracks_part))
+    if phases:
+        sections.update(phase_sections(phases, size, phase_parts or {}))
     sections.update({"Not yet available": not_available(NOT_AVAILABLE),
                      "Runtime": runtime_section(runner, record)})
     v_top = max(data["psrd"]) if data["psrd"] else None
@@ -738,7 +998,8 @@ def run(out: Path, size="full", *, workers=None, scheduler=None, executor=None,
     -------
     StudyResult
         ``figures``: per damper and speed the report's figures (vertical model), the fast-path
-        check, and ``tracks``: per damper and track (seed 001 Table 5) the 3-D figures.
+        check, ``tracks``: per damper and track (seed 001 Table 5) the 3-D figures, and
+        ``phases``: per speed phase and damper the wear figures (:func:`_collect_phases`).
     """
     size_name, size = pick_size(SIZES, size)
     with StudyRunner(NAME, out, size_name, size, workers=workers, scheduler=scheduler,
@@ -750,12 +1011,14 @@ def run(out: Path, size="full", *, workers=None, scheduler=None, executor=None,
         check = fast_path_check(data)
         tracks_part = runner.sweep("tracks", tracks_spec(size)) if size.tracks else None
         tracks = _collect_tracks(tracks_part) if tracks_part is not None else None
-        # hook for seed 001 Figs 22-23: one sweep per speed phase (none yet: constant speed)
-        for phase, spec in phase_specs(size).items():
-            runner.sweep(f"wear_{phase}", spec)
+        phase_parts = {phase: runner.sweep(f"wear_{phase}", spec)
+                       for phase, spec in phase_specs(size).items()}
+        phases = _collect_phases(phase_parts, tracks_part, size)
         result = runner.result(runner.out / "report.html")
         record = runner.record_call(result)
-        write_report(runner, part, data, check, record, tracks_part, tracks)
-        result.figures = {**data, "fast_path_check": check, "tracks": tracks or {}}
+        write_report(runner, part, data, check, record, tracks_part, tracks, phase_parts,
+                     phases)
+        result.figures = {**data, "fast_path_check": check, "tracks": tracks or {},
+                          "phases": phases}
     result.wall_time_s = runner.elapsed()
     return result

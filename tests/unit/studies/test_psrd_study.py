@@ -53,18 +53,24 @@ def test_report_is_self_contained_and_states_the_seed(smoke):
                     "Wear index (seed 001 Figs 21–23)",
                     "Power per damper on tracks 1–7 (seed 001 Table 8 / Fig. 26)"):
         assert f"<h2>{htmllib.escape(section)}</h2>" in text
-    # what the 3-D model made available is no longer listed as missing; the speed phases are
+    # what the 3-D model made available is no longer listed as missing
     na = text.split("<h2>Not yet available</h2>")[1].split("<h2>")[0]
-    assert "acceleration and deceleration" in na
-    for available in ("curved tracks", "full N_MV", "Figs 21–23: Elkins"):
+    for available in ("curved tracks", "full N_MV", "Figs 21–23", "acceleration"):
         assert available not in na
-    assert "Acceleration and deceleration phases (Figs 22–23): not yet available" in text
+    assert "not yet available" not in text.split("<h2>Not yet available</h2>")[0].lower()
+    section = "Wear index in the speed phases (seed 001 Figs 21–23)"
+    assert f"<h2>{htmllib.escape(section)}</h2>" in text
+    phases = text.split(f"<h2>{htmllib.escape(section)}</h2>")[1].split("<h2>")[0]
+    for phase in ("free-rolling (Fig. 21)", "constant (Fig. 21)", "accelerating (Fig. 22)",
+                  "decelerating (Fig. 23)"):
+        assert phase in phases
+    assert phases.count('<img src="data:image/png;base64,') == 2
 
 
 def test_second_run_executes_nothing_new(smoke):
     first = smoke("psrd")
     again = run_study("psrd", first.out, "smoke", workers=0, progress=False)
-    assert (again.executed, again.skipped, again.fast_path_computed) == (0, 8, 0)
+    assert (again.executed, again.skipped, again.fast_path_computed) == (0, 14, 0)
     assert again.figures["psrd"][350.0]["mean_output_power_W"] == \
         first.figures["psrd"][350.0]["mean_output_power_W"]
 
@@ -75,7 +81,7 @@ def test_cli(smoke):
     res = runner.invoke(app, ["study", "psrd", "--size", "smoke", "--workers", "0",
                               "--out", str(out)])
     assert res.exit_code == 0, res.output
-    assert "ran 0 time-domain runs, skipped 8" in res.output
+    assert "ran 0 time-domain runs, skipped 14" in res.output
     res = runner.invoke(app, ["study", "wear", "--out", str(out)])
     assert res.exit_code == 2
     assert "unknown study" in res.output and "load-design" in res.output
@@ -137,3 +143,48 @@ def test_tracks_wear_from_the_dataset(smoke):
         np.testing.assert_allclose(row["t_gamma_rms_N"], expected.mean(), rtol=1e-12)
         s = json.loads((folder / "runs" / f"{row['run']}.json").read_text())
         assert s["model"] == "full" and s["speed_kmh"] == pytest.approx(350.0)
+
+
+# crh380a-full preset: m_c + 2·m_b + 4·m_w and the Davis coefficients (docs/full_model.md)
+TOTAL_MASS = 48181.2
+DAVIS = (1000.0, 15.0, 1.0)
+
+
+def test_speed_phases_carry_the_tractive_effort(smoke):
+    """Seed 001 Figs 21–23: the phase runs. Hand calculation: the rails' longitudinal creep
+    forces on the car sum to F = m·a + R(V) (Newton, prescribed longitudinal motion; Davis R),
+    zero without a profile; the wear number grows with |F| (Tγ ∝ creep force × creepage)."""
+    r = smoke("psrd")
+    ph = r.figures["phases"]
+    assert set(ph) == {"free-rolling", "constant", "accelerating", "decelerating"}
+    rate = 0.3
+    for phase, a_expected in (("constant", 0.0), ("accelerating", rate),
+                              ("decelerating", -rate)):
+        for damper in ("linear", "psrd"):
+            d = ph[phase][damper]
+            v = np.mean(d["speed_range_kmh"]) / 3.6
+            force = TOTAL_MASS * a_expected + DAVIS[0] + DAVIS[1] * v + DAVIS[2] * v**2
+            assert d["mean_acceleration_m_s2"] == pytest.approx(a_expected, abs=1e-9)
+            assert d["mean_tractive_force_N"] == pytest.approx(force, rel=1e-3)
+            # the creep forces carry F; the irregularity adds a few hundred N over 30 m
+            assert abs(sum(d["mean_creep_force_long_N"]) - force) < 500.0, (phase, damper)
+            lo, hi = d["speed_range_kmh"]
+            assert 340.0 < lo <= hi <= 350.0 + 1e-9
+    for damper in ("linear", "psrd"):
+        free = ph["free-rolling"][damper]
+        assert abs(sum(free["mean_creep_force_long_N"])) < 500.0
+        tg = {k: ph[k][damper]["t_gamma_rms_mean_N"] for k in ph}
+        # |F|: accelerating 26 kN > constant 12 kN > decelerating 2.6 kN > free rolling 0
+        assert tg["accelerating"] > tg["constant"] > tg["decelerating"] > tg["free-rolling"]
+    # second method for the Tγ history: xarray's coarsen over the evaluated part of the NetCDF
+    from railregen.sweep.store import read_table
+
+    folder = r.out / "wear_accelerating"
+    for _, row in read_table(folder).iterrows():
+        with xr.open_dataset(folder / "runs" / f"{row['run']}.nc", engine="h5netcdf") as ds:
+            ev = ds.sel(time=ds["time"] >= ds.attrs["evaluation_start_s"] - 1e-12)
+            n = int(round(0.1 * (ev["time"].size - 1) / float(ev["time"][-1] - ev["time"][0])))
+            expected = ev["wheel_t_gamma"].coarsen(time=n, boundary="trim").mean().values.T
+        hist = np.array(ph["accelerating"][row["primary_damper"]]["history"]["t_gamma_N"])
+        assert hist.shape == expected.shape and hist.shape[0] == 8
+        np.testing.assert_allclose(hist, expected, rtol=1e-12)
