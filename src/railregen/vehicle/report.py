@@ -71,6 +71,17 @@ def scenario_text(sc: Scenario) -> str:
 POSITION_LABELS = {"centre": "body centre", "pivot1": "pivot 1", "pivot2": "pivot 2"}
 
 
+def _comfort_unavailable(summaries: dict) -> list[str]:
+    """Why comfort figures are nan (``summary["comfort"]["unavailable"]``), once per reason."""
+    from html import escape
+
+    reasons = {r: None for s in summaries.values() for r in s["comfort"].get("unavailable", [])}
+    if not reasons:
+        return []
+    return ["<p>Comfort figures shown as nan: " + "; ".join(escape(r) for r in reasons)
+            + ".</p>"]
+
+
 def full_model_sections(summaries: dict) -> dict:
     """Report sections of full 3-D runs (``summaries``: label -> :func:`full_run_summary`):
     wear (Tγ per wheel, mean and RMS, with and without spin), safety (Y/Q, ΔQ/Q, Y, ΣY per
@@ -181,7 +192,8 @@ def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress:
         "Ride and safety": [table(ride, [
             "primary damper", "carbody centre RMS a_z (m/s²)", "pivot 1", "pivot 2",
             "bogie 1 RMS a_z (m/s²)", "N_MV vertical part", "Sperling Wz", "max ΔQ/Q",
-            "energy balance error", "real-time factor"])],
+            "energy balance error", "real-time factor"]),
+            *_comfort_unavailable(summaries)],
         "Primary dampers, mean of 8": [table(means, [
             "run", "type", "RMS velocity (m/s)", "mean input (W)", "mean output (W)",
             "efficiency (%)", "peak force, max of 8 (N)"])],

@@ -39,19 +39,15 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
     cfg = json.loads(ds.attrs["config"])
     dampers = damper_summaries(ds, w)
     comfort = {}
+    why: list[str] = []
     for label in ("centre", "pivot1", "pivot2"):
         a = ds[f"carbody_acceleration_{label}"].values[w]
         # records shorter than the standards' windows (5 s N_MV, 2 s Sperling) give NaN
-        try:
-            nmv = nmv_simplified(fs, acceleration_z=a)
-            nmv_z, windows = nmv.nmv, nmv.n_windows
-        except RailregenInputError:
-            nmv_z, windows = float("nan"), 0
-        try:
-            wz = sperling_index(a, fs, "vertical")
-        except RailregenInputError:
-            wz = float("nan")
-        comfort[label] = {"nmv_vertical": nmv_z, "nmv_windows": windows, "sperling_z": wz}
+        nmv = _nan_safe(nmv_simplified, fs, acceleration_z=a, reasons=why)
+        wz = _nan_safe(sperling_index, a, fs, "vertical", reasons=why)
+        comfort[label] = {"nmv_vertical": float("nan") if nmv is None else nmv.nmv,
+                          "nmv_windows": 0 if nmv is None else nmv.n_windows,
+                          "sperling_z": float("nan") if wz is None else wz}
     q = ds["wheel_load"].values[w]
     q0 = ds["wheel_load_static"].values
     rail = ds["rail_work"].values
@@ -80,7 +76,8 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
                     "sperling_z": comfort["centre"]["sperling_z"],
                     "positions": comfort,
                     "note": "N_MV from the vertical (Wb-weighted z) term only: the vertical model "
-                            "has no x, y accelerations"},
+                            "has no x, y accelerations",
+                    "unavailable": why},
         "spectra": spectra_summary(spectra),
         "track": track_summary(ds, w),
         "max_wheel_unloading_dQ_over_Q": float(np.max((q0 - q) / q0)),
@@ -131,11 +128,15 @@ def track_summary(ds: xr.Dataset, w: slice) -> dict:
     }
 
 
-def _nan_safe(fn, *args, **kw):
-    """Comfort figures of records shorter than the standards' windows are NaN."""
+def _nan_safe(fn, *args, reasons: list | None = None, **kw):
+    """Comfort figures the standards cannot give (a record shorter than their windows, a
+    sampling rate below EN 12299's 4 × 100 Hz) are None (NaN in the summary); the reason is
+    appended to ``reasons``."""
     try:
         return fn(*args, **kw)
-    except RailregenInputError:
+    except RailregenInputError as exc:
+        if reasons is not None and str(exc) not in reasons:
+            reasons.append(str(exc))
         return None
 
 
@@ -171,15 +172,16 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
     cfg = json.loads(ds.attrs["config"])
     dampers = damper_summaries(ds, w)
     comfort = {}
+    why: list[str] = []
     for label in ("centre", "pivot1", "pivot2"):
         ax = ds[f"carbody_acceleration_x_{label}"].values[w]
         ay = ds[f"carbody_acceleration_y_{label}"].values[w]
         az = ds[f"carbody_acceleration_{label}"].values[w]
         nmv = _nan_safe(nmv_simplified, fs, acceleration_x=ax, acceleration_y=ay,
-                        acceleration_z=az)
-        nmv_z = _nan_safe(nmv_simplified, fs, acceleration_z=az)
-        wz = _nan_safe(sperling_index, az, fs, "vertical")
-        wy = _nan_safe(sperling_index, ay, fs, "lateral")
+                        acceleration_z=az, reasons=why)
+        nmv_z = _nan_safe(nmv_simplified, fs, acceleration_z=az, reasons=why)
+        wz = _nan_safe(sperling_index, az, fs, "vertical", reasons=why)
+        wy = _nan_safe(sperling_index, ay, fs, "lateral", reasons=why)
         comfort[label] = {
             "nmv": nmv.nmv if nmv is not None else float("nan"),
             "nmv_windows": nmv.n_windows if nmv is not None else 0,
@@ -235,7 +237,8 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
                     "positions": comfort,
                     "note": "EN 12299 N_MV simplified method with x, y (Wd) and z (Wb) floor "
                             "accelerations; 'nmv_vertical' is its z term alone, as the "
-                            "vertical model reports it"},
+                            "vertical model reports it",
+                    "unavailable": why},
         "wear": {"wheels": wheels, **wear},
         "safety": {
             "wheels": wheels,

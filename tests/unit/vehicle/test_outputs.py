@@ -64,3 +64,22 @@ def test_variables_own_their_memory(runs):
 def test_unknown_output_set_is_rejected():
     with pytest.raises(RailregenInputError, match="^outputs = 'all'"):
         scenario_from_dict({"outputs": "all"})
+
+
+def test_comfort_says_why_it_is_nan():
+    """EN 12299's weightings need fs ≥ 4 × 100 Hz and N_MV a 5 s window: a 200 Hz run of 6.7 s
+    has no N_MV and says so; the module's 500 Hz run of 0.6 s fails on the window only."""
+    sc = scenario_from_dict({"primary_damper": "linear", "length": 650, "run_in": 0,
+                             "solver": {"sample_rate": 200.0}})
+    s = run_summary(simulate(sc))
+    assert np.isnan(s["comfort"]["nmv_vertical"])
+    assert any("fs = 200 Hz is too low" in r for r in s["comfort"]["unavailable"])
+    assert len(s["comfort"]["unavailable"]) == len(set(s["comfort"]["unavailable"]))
+
+
+def test_comfort_unavailable_lists_the_short_record(runs):
+    s = run_summary(runs[0])
+    assert np.isnan(s["comfort"]["nmv_vertical"])
+    why = s["comfort"]["unavailable"]
+    assert any("shorter than run_in 0 s + one 5 s window" in r for r in why)
+    assert not any("too low" in r for r in why)
