@@ -262,6 +262,14 @@ def run(
     speed_profile: Annotated[str | None, typer.Option(
         help="speed profile instead of the constant --speed: seed002 (25 -> 350 km/h over "
              "5 km), seed002-300-350, or a CSV 'distance [m], speed [km/h]'")] = None,
+    wheel_profile: Annotated[str | None, typer.Option(
+        help="full model: s1002 (default) or a wheel profile file (two columns y z in mm, "
+             "or SIMPACK-like .prw)")] = None,
+    rail_profile: Annotated[str | None, typer.Option(
+        help="full model: 60e1 (default) or a rail profile file (two columns, or .prr)")
+    ] = None,
+    rail_inclination: Annotated[str | None, typer.Option(
+        help="full model: rail inclination 1/40 (default), 1/20, 0 or a tangent")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
 ) -> None:
     """Run the vehicle (vertical, or --model full) on a track; write summary.json, results.nc,
@@ -275,7 +283,9 @@ def run(
                                    track=track, length=length, seed=seed, load=load,
                                    outputs=outputs, track_model=track_model, model=model,
                                    curve=curve, creep_law=creep_law, friction=friction,
-                                   speed_profile=speed_profile)
+                                   speed_profile=speed_profile, wheel_profile=wheel_profile,
+                                   rail_profile=rail_profile,
+                                   rail_inclination=rail_inclination)
         if compare is not None:
             load_damper(compare)
         s = run_to_dir(sc, out, compare)

@@ -71,6 +71,11 @@ class Scenario(_Model):
     The full model also uses ``curve`` (a designed-track preset ``c1``..``c6``, ``straight``, or
     a YAML file of segments, :func:`curve_from_file`), ``creep_law`` and ``friction`` (wheel–rail
     coefficient μ). ``irregularity_scale`` multiplies the rail irregularity (0: smooth track).
+    ``wheel_profile`` / ``rail_profile``: a standard profile name (``s1002``, ``60e1``) or a
+    profile file (two columns ``y z`` or SIMPACK-like ``.prw`` / ``.prr``,
+    :func:`railregen.contact.profiles.read_profile`, in mm unless the file says otherwise),
+    ``rail_inclination`` (``1/40``, ``1:20``, a tangent, ``0``) and ``gauge`` [m] place them
+    in the track (:func:`Scenario.contact_profiles`).
 
     ``speed_profile``: None runs at the constant ``speed_kmh``; otherwise anything
     :func:`railregen.track.speed.load_speed_profile` takes (``seed002``, ``seed002-300-350``,
@@ -94,6 +99,10 @@ class Scenario(_Model):
         "shen-hedrick-elkins"
     friction: Annotated[float, _q("1", gt=0, le=1)] = 0.3
     irregularity_scale: Annotated[float, _q("1", ge=0, le=10)] = 1.0
+    wheel_profile: str = "s1002"
+    rail_profile: str = "60e1"
+    rail_inclination: str | float = "1/40"
+    gauge: Annotated[float, _q("m", ge=1.0, le=1.7)] = 1.435
     solver: RunSolver = RunSolver()
     outputs: Literal["standard", "full"] = "standard"
     track_model: str | TrackLayerConfig = RIGID
@@ -177,6 +186,49 @@ class Scenario(_Model):
             v = load_full_vehicle(v)
         return v.with_load(self.load)
 
+    def profile_files(self) -> list[Path]:
+        """The wheel and rail profile files of the scenario (none for standard profiles)."""
+        from railregen.contact.profiles import RAIL_PROFILES, WHEEL_PROFILES
+
+        out = []
+        for value, names in ((self.wheel_profile, WHEEL_PROFILES),
+                             (self.rail_profile, RAIL_PROFILES)):
+            if str(value).lower().replace("uic60", "60e1") not in names:
+                out.append(Path(value))
+        return out
+
+    def contact_profiles(self, wheel_radius: float = 0.43) -> dict:
+        """Keyword arguments of :func:`railregen.vehicle.wheel_rail.wheel_rail_args` for the
+        scenario's profiles: the standard names with the inclination and gauge, or, when
+        either profile is a file, the placed pair (:func:`railregen.contact.geometry.
+        prepare_pair`) with the vehicle's ``wheel_radius`` at the tape circle. Errors name the
+        field (an unknown name, a missing or malformed file, an inclination out of 0 … 0.1)."""
+        from railregen.contact import geometry as geo
+        from railregen.contact.profiles import read_profile, standard_profile
+
+        try:
+            tangent = geo.parse_inclination(self.rail_inclination)
+        except RailregenInputError as exc:   # "inclination = …: why"
+            raise RailregenInputError(f"rail_{exc}") from None
+        files = self.profile_files()
+        if not files:
+            return {"wheel": self.wheel_profile, "rail": self.rail_profile,
+                    "inclination": tangent, "gauge": self.gauge}
+        profiles = []
+        for field, value, kind in (("wheel_profile", self.wheel_profile, "wheel"),
+                                   ("rail_profile", self.rail_profile, "rail")):
+            try:
+                profiles.append(read_profile(value, kind) if Path(value) in files
+                                else standard_profile(value, kind))
+            except RailregenInputError as exc:
+                raise RailregenInputError(f"{field} = {value!r}: {exc}") from None
+        setup = geo.ContactSetup(gauge=self.gauge, inclination=tangent,
+                                 nominal_radius=wheel_radius)
+        try:
+            return {"pair": geo.prepare_pair(*profiles, setup)}
+        except RailregenInputError as exc:
+            raise RailregenInputError(f"wheel_profile / rail_profile: {exc}") from None
+
     def resolved_speed_profile(self):
         """The run's :class:`~railregen.track.speed.SpeedProfile`: ``speed_profile``, or the
         constant ``speed_kmh``. A profile whose segments all hold one speed is returned as
@@ -253,8 +305,9 @@ def scenario_from_dict(data: dict) -> Scenario:
         data = {**data, "vehicle": full_vehicle_from_dict(data["vehicle"])}
     sc = validate(Scenario, data)
     if sc.model == "full":
-        sc.resolved_full_vehicle()
+        v = sc.resolved_full_vehicle()
         sc.resolved_curve()
+        sc.contact_profiles(v.wheel_radius)
     else:
         sc.resolved_vehicle()
     sc.resolved_dampers()
@@ -341,6 +394,11 @@ def load_scenario(path: Path) -> Scenario:
     if (isinstance(curve, str) and curve not in CURVE_NAMES and not Path(curve).is_absolute()
             and (Path(path).parent / curve).is_file()):
         data["curve"] = str(Path(path).parent / curve)
+    for key in ("wheel_profile", "rail_profile"):
+        value = data.get(key) if isinstance(data, dict) else None
+        if (isinstance(value, str) and not Path(value).is_absolute()
+                and (Path(path).parent / value).is_file()):
+            data[key] = str(Path(path).parent / value)
     layer = data.get("track_model") if isinstance(data, dict) else None
     if (isinstance(layer, str) and layer != RIGID and layer not in TRACK_LAYER_PRESETS
             and not Path(layer).is_absolute() and (Path(path).parent / layer).is_file()):

@@ -42,7 +42,13 @@ import xarray as xr
 from pydantic import BaseModel, ConfigDict, Field
 
 from railregen.config.errors import validate
-from railregen.contact.profiles import Profile, curvature, incline_rail, rail_reference
+from railregen.contact.profiles import (
+    Profile,
+    curvature,
+    incline_rail,
+    rail_reference,
+    second_derivative,
+)
 from railregen.errors import RailregenInputError
 
 SIDES = ("left", "right")
@@ -412,10 +418,11 @@ def point_quantities(pair, c, phi_side):
         Values of the ``contact_*`` / curvature variables (see :data:`_POINT_VARS`).
     """
     sp = pair.wheel.spline
-    zw, dzw, d2zw = float(sp(c.s)), float(sp(c.s, 1)), float(sp(c.s, 2))
+    zw, dzw = float(sp(c.s)), float(sp(c.s, 1))
+    d2zw = float(second_derivative(pair.wheel, c.s))
     yr = c.y_rail
     dzr = float(pair.rail.spline(yr, 1))
-    d2zr = float(pair.rail.spline(yr, 2))
+    d2zr = float(second_derivative(pair.rail, yr))
     r = pair.setup.nominal_radius - zw
     delta_w = math.atan(dzw)
     return {

@@ -300,6 +300,10 @@ class Profile:
         Rail only: tangent of the inclination already applied (0 for an upright head).
     source : str
         Where the data come from (standard clause or file).
+    curvature_window : float
+        Half-width w [m] of the mean curvature the Hertz contact takes from the profile
+        (:func:`second_derivative`): 0 for the exact second derivative of a profile built
+        from its definition; :data:`FILE_CURVATURE_WINDOW` for a file.
     """
 
     name: str
@@ -308,6 +312,7 @@ class Profile:
     z: np.ndarray
     inclination: float = 0.0
     source: str = ""
+    curvature_window: float = 0.0
 
     @cached_property
     def spline(self):
@@ -323,6 +328,28 @@ def profile_spline(profile):
     samples of joints where the definition itself is only C1 (curvature jumps).
     """
     return CubicSpline(profile.y, profile.z)
+
+
+FILE_CURVATURE_WINDOW = 0.5e-3
+"""Half-width of the curvature mean of a profile read from a file [m]. The second derivative
+of an interpolating spline amplifies the samples' error e by 1/h² (h the spacing): S1002
+written with 1 nm rounding at 0.02 mm spacing already gives curvatures 30 % off (median) and
+0.1 µm rounding 30 times the curvature itself. The mean over ±w, (z'(y+w) − z'(y−w))/(2w),
+needs only the slope, whose error is e/h, and divides it by w: about 0.05 1/m at 1 nm / 0.02 mm,
+against tread curvatures of 2–10 1/m; w = 0.5 mm stays well below the contact semi-axes (3–8
+mm), so the Hertz constants are those of the profile's local shape."""
+
+
+def second_derivative(profile, y):
+    """z''(y) of ``profile`` for the contact curvatures: the spline's exact second derivative,
+    or, with ``profile.curvature_window`` w > 0, its mean over [y − w, y + w] (clipped to the
+    profile), ``(z'(y + w) − z'(y − w)) / (y⁺ − y⁻)`` (the integral of z'' over the window)."""
+    w = profile.curvature_window
+    if w <= 0.0:
+        return profile.spline(y, 2)
+    hi = np.minimum(np.asarray(y, float) + w, profile.y[-1])
+    lo = np.maximum(np.asarray(y, float) - w, profile.y[0])
+    return (profile.spline(hi, 1) - profile.spline(lo, 1)) / (hi - lo)
 
 
 def curvature(dz, d2z):
@@ -418,7 +445,8 @@ def incline_rail(profile, inclination):
         keep_lo -= 1
     sl = slice(keep_lo, keep_hi)
     return Profile(profile.name, "rail", y[sl], z[sl], profile.inclination + inclination,
-                   profile.source + f"; inclined {inclination:.6g}")
+                   profile.source + f"; inclined {inclination:.6g}",
+                   curvature_window=profile.curvature_window)
 
 
 @dataclass(frozen=True)
@@ -654,4 +682,5 @@ def read_profile(path, kind, unit=None, z_down=None):
             f"allowed: a range containing 0 (the {origin})")
     if z_down is None or z_down:
         z = -z
-    return Profile(label, kind, y, z, 0.0, source=f"file {path}")
+    return Profile(label, kind, y, z, 0.0, source=f"file {path}",
+                   curvature_window=FILE_CURVATURE_WINDOW)

@@ -206,6 +206,9 @@ def config_hash(sc: Scenario) -> str:
         payload["track_file_sha256"] = _file_digest(measured)
     if sc.model == "full" and sc.curve not in CURVE_NAMES:
         payload["curve_file_sha256"] = _file_digest(Path(sc.curve))
+    if sc.model == "full":
+        for path in sc.profile_files():
+            payload.setdefault("profile_files_sha256", []).append(_file_digest(path))
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()[:HASH_LENGTH]
 
 
@@ -310,18 +313,22 @@ def _resolve_track(value, base_dir: Path | None):
     return value
 
 
-def _resolve_file(value, base_dir: Path | None):
-    """A relative path of a file (a full-model ``curve`` or ``vehicle`` YAML) is looked up
-    beside the sweep file first; preset names stay as they are."""
+def _resolve_file(value, base_dir: Path | None, any_suffix: bool = False):
+    """A relative path of a file (a full-model ``curve`` or ``vehicle`` YAML; with
+    ``any_suffix`` a wheel or rail profile file) is looked up beside the sweep file first;
+    preset names stay as they are."""
     if (base_dir is not None and isinstance(value, str) and not Path(value).is_absolute()
-            and Path(value).suffix.lower() in (".yaml", ".yml")
+            and (any_suffix or Path(value).suffix.lower() in (".yaml", ".yml"))
             and (base_dir / value).is_file()):
         return str(base_dir / value)
     return value
 
 
-FILE_FIELDS = ("curve", "vehicle")
-"""Scenario fields that may name a YAML file, resolved by :func:`_resolve_file`."""
+FILE_FIELDS = ("curve", "vehicle", "wheel_profile", "rail_profile")
+"""Scenario fields that may name a file, resolved by :func:`_resolve_file`."""
+
+PROFILE_FIELDS = ("wheel_profile", "rail_profile")
+"""Of those, the profile files (any suffix: two-column text, ``.prw``, ``.prr``)."""
 
 
 def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
@@ -348,7 +355,7 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
         if isinstance(loaded, dict):
             for key in FILE_FIELDS:
                 if key in loaded:
-                    loaded[key] = _resolve_file(loaded[key], base_dir_b)
+                    loaded[key] = _resolve_file(loaded[key], base_dir_b, key in PROFILE_FIELDS)
         data["base"] = loaded
     spec = validate(SweepSpec, data, prefix="sweep")
     base = dict(spec.base)
@@ -356,7 +363,7 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
         base["track"] = _resolve_track(base["track"], base_dir)
     for key in FILE_FIELDS:
         if key in base:
-            base[key] = _resolve_file(base[key], base_dir)
+            base[key] = _resolve_file(base[key], base_dir, key in PROFILE_FIELDS)
     axes = {}
     for path, raw in spec.axes.items():
         check_axis_path(path)
@@ -373,7 +380,7 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
         if path == "track":
             vals = [_resolve_track(v, base_dir) for v in vals]
         if path in FILE_FIELDS:
-            vals = [_resolve_file(v, base_dir) for v in vals]
+            vals = [_resolve_file(v, base_dir, path in PROFILE_FIELDS) for v in vals]
         axes[path] = vals
     seen: dict[str, int] = {}
     for g, group in enumerate(spec.zip):

@@ -78,13 +78,16 @@ RAIL_SIGNALS_PER_WHEELSET = ("left_vertical", "right_vertical", "left_lateral", 
 def default_contact(sc: Scenario, v, contact_constant: float | None = None):
     """``(contact_fn, contact_args, n_outputs, output_names)`` of the wheel–rail element.
 
-    :func:`railregen.vehicle.wheel_rail.wheelset_contact` with S1002 / 60E1 at 1:40, the
-    scenario's creep law and friction, and the vehicle's wheel radius.
+    :func:`railregen.vehicle.wheel_rail.wheelset_contact` with the scenario's wheel and rail
+    profiles, rail inclination and gauge (default S1002 / 60E1 at 1:40, 1435 mm;
+    :meth:`~railregen.config.scenario.Scenario.contact_profiles`), creep law and friction, and
+    the vehicle's wheel radius.
     """
     from railregen.vehicle import wheel_rail as wr
 
     args = wr.wheel_rail_args(law=sc.creep_law, mu=sc.friction, wheel_radius=v.wheel_radius,
-                              contact_constant=contact_constant)
+                              contact_constant=contact_constant,
+                              **sc.contact_profiles(v.wheel_radius))
     return wr.wheelset_contact, args, wr.N_CONTACT_OUT, tuple(wr.CONTACT_OUTPUTS)
 
 
