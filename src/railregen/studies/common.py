@@ -67,12 +67,13 @@ class Part:
     def summary(self, run_hash: str) -> dict:
         return json.loads((self.folder / "runs" / f"{run_hash}.json").read_text())
 
-    def extras(self, run_hash: str) -> dict:
-        """:func:`run_extras` of a finished run, computed once (``<part>/extras/<hash>.json``)."""
-        path = self.folder / "extras" / f"{run_hash}.json"
+    def extras(self, run_hash: str, compute=None, kind: str = "") -> dict:
+        """``compute(nc_path)`` (default :func:`run_extras`) of a finished run, computed once
+        (``<part>/extras/<hash>[.<kind>].json``; a study's own extras name their ``kind``)."""
+        path = self.folder / "extras" / f"{run_hash}{'.' + kind if kind else ''}.json"
         if path.is_file():
             return json.loads(path.read_text())
-        data = run_extras(self.folder / "runs" / f"{run_hash}.nc")
+        data = (compute or run_extras)(self.folder / "runs" / f"{run_hash}.nc")
         write_json(data, path)
         return data
 

@@ -34,7 +34,6 @@ from pathlib import Path
 
 import numpy as np
 
-from railregen.io import write_json
 from railregen.studies import seeds
 from railregen.studies.common import (
     StudyRunner,
@@ -342,17 +341,6 @@ def phase_extras(nc_path: Path) -> dict:
         }
 
 
-def _phase_extras_cached(part, run_hash: str) -> dict:
-    path = part.folder / "extras" / f"{run_hash}.phase.json"
-    if path.is_file():
-        import json
-
-        return json.loads(path.read_text())
-    data = phase_extras(part.folder / "runs" / f"{run_hash}.nc")
-    write_json(data, path)
-    return data
-
-
 def _collect_phases(phase_parts: dict, tracks_part, size: PsrdSize) -> dict:
     """Per phase (:data:`PHASE_ROWS`) and damper: Tγ per wheel (RMS and mean, with and without
     spin) over the evaluated part, from ``summary["wear"]["phases"][phase]``, and
@@ -372,7 +360,7 @@ def _collect_phases(phase_parts: dict, tracks_part, size: PsrdSize) -> dict:
             if entry is None:   # the window is not in the phase (a too-short size)
                 continue
             tg = [num(x) for x in entry["t_gamma"]["rms_N"]]
-            x = _phase_extras_cached(part, row["run"])
+            x = part.extras(row["run"], phase_extras, "phase")
             out.setdefault(phase, {})[str(row["primary_damper"])] = {
                 "wheels": list(s["wear"]["wheels"]),
                 "duration_s": entry["duration_s"],
@@ -581,18 +569,22 @@ def _wear_rows(tracks: dict, size: PsrdSize) -> list[list]:
     return rows
 
 
+def _wear_change(lin: dict, ps: dict) -> list[str]:
+    """PSRD against conventional Tγ RMS: the change of the wheels' mean, the smallest and
+    largest change of a wheel, and how many wheels are lower under PSRD."""
+    dev = [b / a - 1 if a > 0 else float("nan")
+           for a, b in zip(lin["t_gamma_rms_N"], ps["t_gamma_rms_N"], strict=True)]
+    return [pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"] - 1, 2),
+            pct(min(dev), 2), pct(max(dev), 2),
+            f"{sum(1 for x in dev if x < 0)} of {len(dev)}"]
+
+
 def _wear_change_rows(tracks: dict, size: PsrdSize) -> list[list]:
     rows = []
     for curve in size.tracks:
         lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
-        if lin is None or ps is None:
-            continue
-        dev = [b / a - 1 if a > 0 else float("nan")
-               for a, b in zip(lin["t_gamma_rms_N"], ps["t_gamma_rms_N"], strict=True)]
-        lower = sum(1 for x in dev if x < 0)
-        rows.append([f"{TRACK_LABELS[curve]} ({curve})",
-                     pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"] - 1, 2),
-                     pct(min(dev), 2), pct(max(dev), 2), f"{lower} of {len(dev)}"])
+        if lin is not None and ps is not None:
+            rows.append([f"{TRACK_LABELS[curve]} ({curve})", *_wear_change(lin, ps)])
     return rows
 
 
@@ -778,19 +770,17 @@ def _phase_rows(phases: dict) -> list[list]:
     return rows
 
 
-def _phase_change_rows(phases: dict) -> list[list]:
-    rows = []
+def _phase_pairs(phases: dict):
+    """(phase, conventional, PSRD) of every phase of :data:`PHASE_ROWS` that has both."""
     for phase in PHASE_ROWS:
         lin, ps = phases.get(phase, {}).get("linear"), phases.get(phase, {}).get("psrd")
-        if lin is None or ps is None:
-            continue
-        dev = [b / a - 1 if a > 0 else float("nan")
-               for a, b in zip(lin["t_gamma_rms_N"], ps["t_gamma_rms_N"], strict=True)]
-        rows.append([f"{phase} ({PHASE_FIGURES[phase]})",
-                     pct(ps["t_gamma_rms_mean_N"] / lin["t_gamma_rms_mean_N"] - 1, 2),
-                     pct(min(dev), 2), pct(max(dev), 2),
-                     f"{sum(1 for x in dev if x < 0)} of {len(dev)}"])
-    return rows
+        if lin is not None and ps is not None:
+            yield phase, lin, ps
+
+
+def _phase_change_rows(phases: dict) -> list[list]:
+    return [[f"{phase} ({PHASE_FIGURES[phase]})", *_wear_change(lin, ps)]
+            for phase, lin, ps in _phase_pairs(phases)]
 
 
 def _phase_plots(phases: dict) -> list[str]:
@@ -878,10 +868,7 @@ def phase_sections(phases: dict, size: PsrdSize, phase_parts: dict) -> dict:
 
 def _seed_rows_phases(phases: dict) -> list[list]:
     rows = []
-    for phase in PHASE_ROWS:
-        lin, ps = phases.get(phase, {}).get("linear"), phases.get(phase, {}).get("psrd")
-        if lin is None or ps is None:
-            continue
+    for phase, lin, ps in _phase_pairs(phases):
         lo, hi = ps["speed_range_kmh"]
         rows.append([f"{PHASE_FIGURES[phase]}b", f"wear index RMS, {phase}: PSRD vs "
                      "conventional (mean of 8 wheels)", f"3-D, straight, {lo:.0f}–{hi:.0f} km/h",
