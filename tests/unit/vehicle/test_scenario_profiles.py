@@ -93,6 +93,13 @@ def test_bad_profiles_name_the_field(tmp_path):
     bad.write_text("0 0\n1 1\nabc 2\n")
     with pytest.raises(RailregenInputError, match=r"rail_profile = .*bad\.txt"):
         scenario_from_dict({"model": "full", "rail_profile": str(bad)})
+    # issue #5 acceptance 7: a profile file that is not monotone, named with its row
+    y = np.linspace(-60.0, 60.0, 41)
+    zig = tmp_path / "zigzag.txt"
+    zig.write_text("\n".join(f"{v:.3f} {0.01 * v * v:.4f}" for v in np.r_[y[:20], y[18], y[20:]]))
+    with pytest.raises(RailregenInputError,
+                       match=r"wheel_profile = .*zigzag\.txt.*not monotone at row 21"):
+        scenario_from_dict({"model": "full", "wheel_profile": str(zig)})
     with pytest.raises(RailregenInputError, match=r"rail_inclination = '1/5'.*out of range"):
         scenario_from_dict({"model": "full", "rail_inclination": "1/5"})
     with pytest.raises(RailregenInputError, match=r"gauge"):
