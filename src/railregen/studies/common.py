@@ -305,7 +305,7 @@ def run_extras(nc_path: Path) -> dict:
             "max_wheel_unloading_dQ_over_Q": float(np.max((q0 - q) / q0)),
         }
         for pos in ("primary", "secondary"):
-            idx = [i for i, n in enumerate(names) if n.startswith(pos)]
+            idx = [i for i, n in enumerate(names) if n.startswith(pos + ".")]
             x = ds["damper_displacement"].values[w][:, idx]
             v = ds["damper_velocity"].values[w][:, idx]
             p_in = ds["damper_power_in"].values[w][:, idx]
@@ -319,9 +319,10 @@ def run_extras(nc_path: Path) -> dict:
 
 
 def position(summary: dict, prefix: str) -> dict:
-    """Mean power figures of the dampers of one position (``primary``, ``secondary``) in a run
-    summary; efficiency is the ratio of the mean powers (of energies)."""
-    ds = [d for d in summary["dampers"] if d["name"].startswith(prefix)]
+    """Mean power figures of the dampers of one position (``primary``, ``secondary``: names
+    ``<prefix>.…``, not the 3-D model's ``secondary_lateral.…``) in a run summary;
+    efficiency is the ratio of the mean powers (of energies)."""
+    ds = [d for d in summary["dampers"] if d["name"].startswith(prefix + ".")]
     n = len(ds)
     p_in = sum(d["mean_input_power_W"] for d in ds) / n
     p_out = sum(d["mean_output_power_W"] for d in ds) / n

@@ -58,10 +58,11 @@ VALUE_COLUMNS = KPI_COLUMNS[7:]
 
 
 def position_mean(summary: dict, prefix: str) -> dict:
-    """Mean power of the dampers whose name starts with ``prefix`` (``primary``, ``secondary``);
+    """Mean power of the dampers named ``<prefix>.…`` (``primary``, ``secondary``: the
+    vertical ones, not the 3-D model's ``secondary_lateral.…``);
     efficiency is the ratio of the mean powers, i.e. of energies (as
     :func:`railregen.vehicle.report.primary_mean`)."""
-    ds = [d for d in summary["dampers"] if d["name"].startswith(prefix)]
+    ds = [d for d in summary["dampers"] if d["name"].startswith(prefix + ".")]
     p_in = sum(d["mean_input_power_W"] for d in ds) / len(ds)
     p_out = sum(d["mean_output_power_W"] for d in ds) / len(ds)
     return {"type": ds[0]["type"], "mean_input_power_W": p_in, "mean_output_power_W": p_out,

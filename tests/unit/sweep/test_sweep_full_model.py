@@ -92,6 +92,17 @@ def test_full_model_kpi_columns(full_sweep):
         assert row["max_Y_over_Q"] == pytest.approx(yq.max(), rel=1e-9)
         assert row["carbody_rms_acceleration_y_m_s2"] == pytest.approx(ay.std(), rel=1e-12)
         assert row["nmv"] == pytest.approx(s["comfort"]["positions"]["centre"]["nmv"])
+        # the secondary columns are the 4 vertical secondary dampers, not the 3-D model's
+        # secondary_lateral.* ones: from the NetCDF's integrated energies (second method)
+        with xr.open_dataset(out / "runs" / f"{row['run']}.nc", engine="h5netcdf") as ds:
+            names = [str(n) for n in ds["damper"].values]
+            ev = ds.sel(time=ds["time"] >= ds.attrs["evaluation_start_s"] - 1e-12)
+            e_in = ev["damper_energy_power_in"].values
+            dt = float(ev["time"][-1] - ev["time"][0])
+        vert = [i for i, n in enumerate(names) if n.startswith("secondary.")]
+        assert len(vert) == 4 and any(n.startswith("secondary_lateral.") for n in names)
+        assert row["secondary_mean_input_power_W"] == pytest.approx(
+            np.mean((e_in[-1, vert] - e_in[0, vert]) / dt), rel=1e-6)
         # EN 12299 scale: a smooth ride on a lightly irregular straight
         assert 0.05 < row["nmv"] < 2.5 and 0 < row["max_Y_over_Q"] < 0.8
     # the heavier carbody (same suspension) is a different run with a different response
