@@ -9,9 +9,16 @@ rtol, atol and step cap — on the same compiled right-hand side, started from t
 state in mid-run, over a shorter window (per simulated second, so the ratio is fair as long as
 the window is statistically like the rest). Then 8 PSRDs with Shen–Hedrick–Elkins (TR-BDF2).
 Every case is run once before it is timed (compilation). Prints figures, asserts nothing.
-Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/full_vehicle.py``.
+Besides the wall-clock figure each full-model line gives the real-time factor in CPU time of
+the process (``cpu``): on a shared machine other processes take the core away for part of the
+wall time, not of the CPU time, so ``cpu`` is the steadier figure to compare runs by. To compare
+against older code measure both back to back, e.g. with the older tree first on the path:
+``PYTHONPATH=/path/to/old/src python benchmarks/full_vehicle.py``, then this tree.
+Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/full_vehicle.py`` (``--quick``: the four
+creep laws only).
 """
 
+import sys
 import time
 
 import numpy as np
@@ -38,13 +45,18 @@ def t_grid(sc, duration):
 
 
 def full_rtf(sc):
+    """System, time grid, states, solver counters, wall-clock and CPU-time real-time factors
+    (best of three runs)."""
     sysd = build_full_system(sc)
     t_out = t_grid(sc, sysd["duration"])
     integrate_full(sc, sysd, t_out[:51])  # compile
-    start = time.perf_counter()
-    Z, _, _, stats = integrate_full(sc, sysd, t_out)
-    wall = time.perf_counter() - start
-    return sysd, t_out, Z, stats, t_out[-1] / wall
+    wall = cpu = np.inf
+    for _ in range(3):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        Z, _, _, stats = integrate_full(sc, sysd, t_out)
+        wall = min(wall, time.perf_counter() - start)
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return sysd, t_out, Z, stats, t_out[-1] / wall, t_out[-1] / cpu
 
 
 def vertical_rtf(sc):
@@ -83,16 +95,22 @@ def scipy_rk45(sc, sysd, t_out, Z, window):
 def main():
     vert = vertical_rtf(scenario("vertical"))
     print(f"vertical model, linear dampers: real-time factor {vert:.3g}", flush=True)
+    quick = "--quick" in sys.argv[1:]
     for law in LAWS:
         sc = scenario("full", law)
-        sysd, t_out, Z, st, rtf = full_rtf(sc)
-        ref, ref_steps = scipy_rk45(sc, sysd, t_out, Z, 0.2)
-        print(f"full model, {law}: {Z.shape[1]} states, real-time factor {rtf:.3g} "
-              f"({st[0] / t_out[-1]:.0f} steps/s, {st[2] / t_out[-1]:.0f} RHS/s) -> "
-              f"{rtf / vert:.2f}x the vertical model; scipy RK45, same RHS, 0.2 s window: "
-              f"{ref:.3g} ({ref_steps:.0f} steps/s) -> {rtf / ref:.1f}x", flush=True)
+        sysd, t_out, Z, st, rtf, rtf_cpu = full_rtf(sc)
+        line = (f"full model, {law}: {Z.shape[1]} states, real-time factor {rtf:.3g} "
+                f"(cpu {rtf_cpu:.3g}; {st[0] / t_out[-1]:.0f} steps/s, "
+                f"{st[2] / t_out[-1]:.0f} RHS/s) -> {rtf / vert:.2f}x the vertical model")
+        if not quick:
+            ref, ref_steps = scipy_rk45(sc, sysd, t_out, Z, 0.2)
+            line += (f"; scipy RK45, same RHS, 0.2 s window: {ref:.3g} ({ref_steps:.0f} "
+                     f"steps/s) -> {rtf / ref:.1f}x")
+        print(line, flush=True)
+    if quick:
+        return
     sc = scenario("full", "shen-hedrick-elkins", "psrd", 60.0)
-    sysd, t_out, Z, st, rtf = full_rtf(sc)
+    sysd, t_out, Z, st, rtf, _ = full_rtf(sc)
     print(f"full model, 8 PSRDs, shen-hedrick-elkins: {Z.shape[1]} states, real-time factor "
           f"{rtf:.3g} ({st[0] / t_out[-1]:.0f} steps/s, {st[4]} Newton failures)", flush=True)
 

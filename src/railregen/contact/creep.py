@@ -37,8 +37,9 @@ from railregen.contact.fastsim import DEFAULT_MESH, PRESSURES, fastsim_nb
 from railregen.contact.kalker import (
     check_axis_ratio,
     check_poisson,
+    coefficient_cell_nb,
+    coefficient_nb,
     fastsim_flexibilities_nb,
-    kalker_coefficients_nb,
     kalker_linear_nb,
 )
 from railregen.contact.polach import polach_nb
@@ -51,7 +52,7 @@ KALKER_LINEAR, SHEN_HEDRICK_ELKINS, FASTSIM, POLACH = range(4)
 MAX_MESH = 400
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def shen_hedrick_elkins_nb(fx, fy, mz, normal_force, mu):
     """Saturate linear creep forces with the Shen–Hedrick–Elkins cubic (module equations)."""
     mun = mu * normal_force
@@ -66,7 +67,7 @@ def shen_hedrick_elkins_nb(fx, fy, mz, normal_force, mu):
     return fx * s, fy * s, mz * s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def creep_forces_nb(law, xi_x, xi_y, phi, a, b, normal_force, mu, shear_modulus,
                     poisson_ratio, nx, ny, pressure_code, k_a, k_s, spin):
     """Creep forces ``(F_x [N], F_y [N], M_z [N·m], adhesion [-])`` by law code (compiled).
@@ -74,7 +75,10 @@ def creep_forces_nb(law, xi_x, xi_y, phi, a, b, normal_force, mu, shear_modulus,
     The adhesion-area fraction comes from FASTSIM only (NaN for the other laws). Inputs are
     not checked here; see :func:`creep_forces` for their meaning and ranges.
     """
-    c11, c22, c23, c33 = kalker_coefficients_nb(a / b, poisson_ratio)
+    i, t, h = coefficient_cell_nb(a / b)
+    c11 = coefficient_nb(0, i, t, h, poisson_ratio)
+    c22 = coefficient_nb(1, i, t, h, poisson_ratio)
+    c23 = coefficient_nb(2, i, t, h, poisson_ratio)
     if law == FASTSIM:
         l1, l2, l3 = fastsim_flexibilities_nb(a, b, shear_modulus, c11, c22, c23)
         return fastsim_nb(a, b, normal_force, mu, xi_x, xi_y, phi, l1, l2, l3, nx, ny,
@@ -83,6 +87,7 @@ def creep_forces_nb(law, xi_x, xi_y, phi, a, b, normal_force, mu, shear_modulus,
         fx, fy, mz = polach_nb(a, b, normal_force, mu, xi_x, xi_y, phi, shear_modulus,
                                c11, c22, c23, k_a, k_s, spin)
         return fx, fy, mz, np.nan
+    c33 = coefficient_nb(3, i, t, h, poisson_ratio)    # the linear theory's spin moment only
     fx, fy, mz = kalker_linear_nb(a, b, shear_modulus, c11, c22, c23, c33, xi_x, xi_y, phi)
     if law == SHEN_HEDRICK_ELKINS:
         fx, fy, mz = shen_hedrick_elkins_nb(fx, fy, mz, normal_force, mu)

@@ -40,7 +40,7 @@ PRESSURES = {"parabolic": 0, "hertz": 1}
 DEFAULT_MESH = (20, 20)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pressure_sum(nx, ny, pressure_code):
     """Discrete ΣΣ of the dimensionless pressure shape over the mesh (area unit ab)."""
     deta = 2.0 / ny
@@ -49,7 +49,8 @@ def _pressure_sum(nx, ny, pressure_code):
         # midpoint sum of ∫(ā² − ξ²)dξ over [−ā, ā] with nx elements: ā³(4/3 + 2/(3nx²))
         for j in range(ny):
             eta = -1.0 + (j + 0.5) * deta
-            ab3 = (1.0 - eta * eta) ** 1.5
+            abar2 = 1.0 - eta * eta
+            ab3 = abar2 * np.sqrt(abar2)
             total += ab3 * (4.0 / 3.0 + 2.0 / (3.0 * nx * nx)) * deta
     else:
         # √(ā² − ξ²) = ā·√(1 − u²): the same u-sum on every strip, times ā²
@@ -62,6 +63,49 @@ def _pressure_sum(nx, ny, pressure_code):
             eta = -1.0 + (j + 0.5) * deta
             total += (1.0 - eta * eta) * su * deta
     return total
+
+
+@njit(cache=True, inline="always")
+def _strip_nb(j, ny, a, b, xi_x, phi, l1, l3, nx, wy0, wy_x):
+    """Strip j: its centre y, ā² = 1 − η², leading edge a(y), element length Δx and the
+    rigid slip over one element, ``Δx·w_x``, ``Δx·ξ_y/L2`` and ``Δx·φ/L3`` (module
+    equations)."""
+    eta = -1.0 + (j + 0.5) * 2.0 / ny
+    y = b * eta
+    abar2 = 1.0 - eta * eta
+    ay = a * np.sqrt(abar2)
+    dx = 2.0 * ay / nx
+    return y, abar2, ay, dx, dx * (xi_x / l1 - phi * y / l3), dx * wy0, dx * wy_x
+
+
+@njit(cache=True, inline="always")
+def _element_nb(x, px, py, sx, sy, smx, n_adh, h, sx_w, sy_w0, sy_wx, abar2, inv_a2,
+                bound_scale, pressure_code):
+    """One element of a strip's march (module equations): the traction carried in from the
+    previous centre plus the rigid slip over the step to the centre x (midpoint rule; ``h``
+    half the step, ``sx_w`` … the step times the slip rates), scaled back onto the bound
+    μ·p_z where it would exceed it. Returns the strip's updated state (traction, its sums,
+    Σ x·p_y, elements in adhesion)."""
+    tx = px - sx_w
+    ty = py - (sy_w0 + sy_wx * (x + h))
+    q = abar2 - x * x * inv_a2
+    bound = bound_scale * (q if pressure_code == 0 else np.sqrt(max(q, 0.0)))
+    mag2 = tx * tx + ty * ty
+    if mag2 > bound * bound:
+        f = bound / np.sqrt(mag2)
+        tx *= f
+        ty *= f
+    else:
+        n_adh += 1
+    return tx, ty, sx + tx, sy + ty, smx + x * ty, n_adh
+
+
+@njit(cache=True, inline="always")
+def _first_nb(ay, dx, s_w, s_w0, s_wx, abar2, inv_a2, bound_scale, pressure_code):
+    """The element at the leading edge of a strip (half a step from it, no traction carried
+    in): its state as :func:`_element_nb`."""
+    return _element_nb(ay - 0.5 * dx, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0.25 * dx, 0.5 * s_w,
+                       0.5 * s_w0, 0.5 * s_wx, abar2, inv_a2, bound_scale, pressure_code)
 
 
 @njit(cache=True)
@@ -95,47 +139,61 @@ def fastsim_nb(a, b, normal_force, mu, xi_x, xi_y, phi, l1, l2, l3, nx, ny, pres
     inv_a2 = 1.0 / (a * a)
     wy0 = xi_y / l2
     wy_x = phi / l3
-    # one state per strip; the element loop runs outside the strip loop so that the strips'
-    # independent marches interleave (1.4–1.8× faster than strip by strip)
-    work = np.zeros((10, ny))
-    y, abar2, ay, dx, wx = work[0], work[1], work[2], work[3], work[4]
-    px, py, sx, sy, sm = work[5], work[6], work[7], work[8], work[9]
-    n_adh = np.zeros(ny, dtype=np.int64)
-    for j in range(ny):
-        eta = -1.0 + (j + 0.5) * 2.0 / ny
-        y[j] = b * eta
-        abar2[j] = 1.0 - eta * eta
-        ay[j] = a * np.sqrt(abar2[j])
-        dx[j] = 2.0 * ay[j] / nx
-        wx[j] = xi_x / l1 - phi * y[j] / l3
-    for i in range(nx):
-        first = 0.5 if i == 0 else 1.0      # leading edge → first centre is half an element
-        for j in range(ny):
-            x = ay[j] - (i + 0.5) * dx[j]
-            step = first * dx[j]
-            xm = x + 0.5 * step             # midpoint of the slip integral
-            tx = px[j] - step * wx[j]
-            ty = py[j] - step * (wy0 + wy_x * xm)
-            q = abar2[j] - x * x * inv_a2
-            bound = bound_scale * (q if pressure_code == 0 else np.sqrt(max(q, 0.0)))
-            mag2 = tx * tx + ty * ty
-            if mag2 > bound * bound:
-                f = bound / np.sqrt(mag2)
-                tx *= f
-                ty *= f
-            else:
-                n_adh[j] += 1
-            px[j] = tx
-            py[j] = ty
-            sx[j] += tx
-            sy[j] += ty
-            sm[j] += x * ty - y[j] * tx
     fx = fy = mz = adh = area = 0.0
-    for j in range(ny):
-        da = dx[j] * dy
-        fx += sx[j] * da
-        fy += sy[j] * da
-        mz += sm[j] * da
-        adh += n_adh[j] * da
+    # four strips march together, their state in registers: the element loop runs outside
+    # the strip loop so that the strips' independent marches interleave; the strips' sums
+    # are added in strip order. Per strip M_z = Σ x·p_y − y·Σ p_x.
+    for j in range(0, ny - ny % 4, 4):
+        y0, ab0, ay0, dx0, w0, v0, u0 = _strip_nb(j, ny, a, b, xi_x, phi, l1, l3, nx, wy0, wy_x)
+        y1, ab1, ay1, dx1, w1, v1, u1 = _strip_nb(j + 1, ny, a, b, xi_x, phi, l1, l3, nx, wy0,
+                                                  wy_x)
+        y2, ab2, ay2, dx2, w2, v2, u2 = _strip_nb(j + 2, ny, a, b, xi_x, phi, l1, l3, nx, wy0,
+                                                  wy_x)
+        y3, ab3, ay3, dx3, w3, v3, u3 = _strip_nb(j + 3, ny, a, b, xi_x, phi, l1, l3, nx, wy0,
+                                                  wy_x)
+        px0, py0, sx0, sy0, sm0, n0 = _first_nb(ay0, dx0, w0, v0, u0, ab0, inv_a2, bound_scale,
+                                                pressure_code)
+        px1, py1, sx1, sy1, sm1, n1 = _first_nb(ay1, dx1, w1, v1, u1, ab1, inv_a2, bound_scale,
+                                                pressure_code)
+        px2, py2, sx2, sy2, sm2, n2 = _first_nb(ay2, dx2, w2, v2, u2, ab2, inv_a2, bound_scale,
+                                                pressure_code)
+        px3, py3, sx3, sy3, sm3, n3 = _first_nb(ay3, dx3, w3, v3, u3, ab3, inv_a2, bound_scale,
+                                                pressure_code)
+        h0, h1, h2, h3 = 0.5 * dx0, 0.5 * dx1, 0.5 * dx2, 0.5 * dx3
+        for i in range(1, nx):
+            c = i + 0.5
+            px0, py0, sx0, sy0, sm0, n0 = _element_nb(ay0 - c * dx0, px0, py0, sx0, sy0, sm0,
+                                                      n0, h0, w0, v0, u0, ab0, inv_a2,
+                                                      bound_scale, pressure_code)
+            px1, py1, sx1, sy1, sm1, n1 = _element_nb(ay1 - c * dx1, px1, py1, sx1, sy1, sm1,
+                                                      n1, h1, w1, v1, u1, ab1, inv_a2,
+                                                      bound_scale, pressure_code)
+            px2, py2, sx2, sy2, sm2, n2 = _element_nb(ay2 - c * dx2, px2, py2, sx2, sy2, sm2,
+                                                      n2, h2, w2, v2, u2, ab2, inv_a2,
+                                                      bound_scale, pressure_code)
+            px3, py3, sx3, sy3, sm3, n3 = _element_nb(ay3 - c * dx3, px3, py3, sx3, sy3, sm3,
+                                                      n3, h3, w3, v3, u3, ab3, inv_a2,
+                                                      bound_scale, pressure_code)
+        for sx, sy, sm, n, dx, y in ((sx0, sy0, sm0, n0, dx0, y0), (sx1, sy1, sm1, n1, dx1, y1),
+                                     (sx2, sy2, sm2, n2, dx2, y2), (sx3, sy3, sm3, n3, dx3, y3)):
+            da = dx * dy
+            fx += sx * da
+            fy += sy * da
+            mz += (sm - y * sx) * da
+            adh += n * da
+            area += nx * da
+    for j in range(ny - ny % 4, ny):
+        y0, ab0, ay0, dx0, w0, v0, u0 = _strip_nb(j, ny, a, b, xi_x, phi, l1, l3, nx, wy0, wy_x)
+        px0, py0, sx0, sy0, sm0, n0 = _first_nb(ay0, dx0, w0, v0, u0, ab0, inv_a2, bound_scale,
+                                                pressure_code)
+        for i in range(1, nx):
+            px0, py0, sx0, sy0, sm0, n0 = _element_nb(ay0 - (i + 0.5) * dx0, px0, py0, sx0, sy0,
+                                                      sm0, n0, 0.5 * dx0, w0, v0, u0, ab0,
+                                                      inv_a2, bound_scale, pressure_code)
+        da = dx0 * dy
+        fx += sx0 * da
+        fy += sy0 * da
+        mz += (sm0 - y0 * sx0) * da
+        adh += n0 * da
         area += nx * da
     return fx, fy, mz, adh / area

@@ -85,14 +85,6 @@ TABLE: dict[str, dict[str, np.ndarray]] = {
 }
 
 
-@njit(cache=True)
-def _nu_parabola_nb(c0, c1, c2, nu):
-    """CONTACT ``linrol``: parabola in 1/C through ν = 0, 0.25, 0.5."""
-    inv = ((nu - 0.25) * (nu - 0.5) * 8.0 / c0 - (nu - 0.5) * nu * 16.0 / c1
-           + nu * (nu - 0.25) * 8.0 / c2)
-    return 1.0 / inv
-
-
 _C33_CIRCLE = np.array(_C33_AB[-1])
 _C33_CIRCLE_03 = 0.8 * _C33_CIRCLE[1] + 0.2 * _C33_CIRCLE[2]   # 1.184, the source's own rule
 TABLE["a>b"]["C33"] = C33_BA_NU03[:, None] * (_C33_CIRCLE / _C33_CIRCLE_03)[None, :]
@@ -139,37 +131,50 @@ SLOPES = np.stack([np.stack([pchip_slopes(NODES, VALUES[c, :, k]) for k in range
                    for c in range(4)])
 
 
-@njit(cache=True)
-def _hermite_nb(c, k, i, t, h):
-    """Cubic Hermite value of coefficient ``c``, ν-column ``k`` on interval ``i`` at ``t``."""
+@njit(cache=True, inline="always")
+def coefficient_nb(c, i, t, h, nu):
+    """Coefficient c (0: C11, 1: C22, 2: C23, 3: C33) on the cell ``(i, t, h)`` of
+    :func:`coefficient_cell_nb` at Poisson's ratio ν (compiled): the cubic Hermite c_k of each
+    ν column (value and PCHIP slope at both ends), then CONTACT ``linrol``'s parabola in 1/C
+    through ν = 0, 0.25, 0.5, ``1/C = L₀/c₀ + L₁/c₁ + L₂/c₂`` with the Lagrange weights L_k(ν),
+    on one denominator (one division instead of four)."""
     h00 = (1.0 + 2.0 * t) * (1.0 - t) ** 2
     h10 = t * (1.0 - t) ** 2
     h01 = t * t * (3.0 - 2.0 * t)
     h11 = t * t * (t - 1.0)
-    return (h00 * VALUES[c, i, k] + h10 * h * SLOPES[c, i, k]
-            + h01 * VALUES[c, i + 1, k] + h11 * h * SLOPES[c, i + 1, k])
+    c0 = (h00 * VALUES[c, i, 0] + h10 * h * SLOPES[c, i, 0]
+          + h01 * VALUES[c, i + 1, 0] + h11 * h * SLOPES[c, i + 1, 0])
+    c1 = (h00 * VALUES[c, i, 1] + h10 * h * SLOPES[c, i, 1]
+          + h01 * VALUES[c, i + 1, 1] + h11 * h * SLOPES[c, i + 1, 1])
+    c2 = (h00 * VALUES[c, i, 2] + h10 * h * SLOPES[c, i, 2]
+          + h01 * VALUES[c, i + 1, 2] + h11 * h * SLOPES[c, i + 1, 2])
+    l0 = (nu - 0.25) * (nu - 0.5) * 8.0
+    l1 = -(nu - 0.5) * nu * 16.0
+    l2 = nu * (nu - 0.25) * 8.0
+    return c0 * c1 * c2 / (l0 * c1 * c2 + l1 * c0 * c2 + l2 * c0 * c1)
 
 
-@njit(cache=True)
-def _coefficient_nb(c, i, t, h, nu):
-    return _nu_parabola_nb(_hermite_nb(c, 0, i, t, h), _hermite_nb(c, 1, i, t, h),
-                           _hermite_nb(c, 2, i, t, h), nu)
-
-
-@njit(cache=True)
-def kalker_coefficients_nb(a_over_b, nu):
-    """``(C11, C22, C23, C33)`` at ellipticity ``a/b`` and Poisson's ratio ``ν`` (compiled).
-
-    No range check here (callers validate): outside the table the end cubics extrapolate.
-    """
+@njit(cache=True, inline="always")
+def coefficient_cell_nb(a_over_b):
+    """Interval i of the table nodes in ln(a/b), the fraction t in it and its width h (end
+    intervals beyond the table)."""
     x = np.log(a_over_b)
     i = 0
     while i < NODES.shape[0] - 2 and x > NODES[i + 1]:
         i += 1
     h = NODES[i + 1] - NODES[i]
-    t = (x - NODES[i]) / h
-    return (_coefficient_nb(0, i, t, h, nu), _coefficient_nb(1, i, t, h, nu),
-            _coefficient_nb(2, i, t, h, nu), _coefficient_nb(3, i, t, h, nu))
+    return i, (x - NODES[i]) / h, h
+
+
+@njit(cache=True, inline="always")
+def kalker_coefficients_nb(a_over_b, nu):
+    """``(C11, C22, C23, C33)`` at ellipticity ``a/b`` and Poisson's ratio ``ν`` (compiled).
+
+    No range check here (callers validate): outside the table the end cubics extrapolate.
+    """
+    i, t, h = coefficient_cell_nb(a_over_b)
+    return (coefficient_nb(0, i, t, h, nu), coefficient_nb(1, i, t, h, nu),
+            coefficient_nb(2, i, t, h, nu), coefficient_nb(3, i, t, h, nu))
 
 
 class CreepCoefficients(NamedTuple):
@@ -220,7 +225,7 @@ def kalker_coefficients(a_over_b, poisson_ratio) -> CreepCoefficients:
     return CreepCoefficients(*(v.reshape(ab.shape) for v in out))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kalker_linear_nb(a, b, shear_modulus, c11, c22, c23, c33, xi_x, xi_y, phi):
     """Kalker linear creep forces ``(F_x [N], F_y [N], M_z [N·m])`` (module equations)."""
     c2 = a * b
@@ -232,7 +237,7 @@ def kalker_linear_nb(a, b, shear_modulus, c11, c22, c23, c33, xi_x, xi_y, phi):
     return fx, fy, mz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def fastsim_flexibilities_nb(a, b, shear_modulus, c11, c22, c23):
     """Flexibilities ``(L1, L2, L3)`` [m/Pa] of Kalker's simplified theory from the linear theory.
 

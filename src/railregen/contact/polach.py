@@ -48,7 +48,7 @@ POLACH_2005_PARAMETERS = {
 }
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def polach_nb(a, b, normal_force, mu, xi_x, xi_y, phi, shear_modulus, c11, c22, c23,
               k_a, k_s, spin):
     """Polach creep forces ``(F_x [N], F_y [N], M_z = 0)`` (module equations, compiled).

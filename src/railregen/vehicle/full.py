@@ -70,6 +70,12 @@ TRACK_BASE = 1.5
 """Distance between rail contact points used to turn cant into an angle [m] (track.geometry)."""
 
 
+_damper_eval_inline = njit(inline="always")(damper_eval.py_func)
+""":func:`railregen.damper.kernel.damper_eval` (the same source) inlined into the right-hand
+side: one call level less per damper and per right-hand side 18 fewer calls whose array
+arguments are reference-counted."""
+
+
 def dof(name: str) -> int:
     """Index of a DoF by name (``"bogie1_yaw"``)."""
     return DOF_NAMES.index(name)
@@ -418,14 +424,18 @@ def kernel_args(geom: FullGeometry, v: FullVehicleConfig, dP, doff, dnz, contact
     # columns 6..9: the net axle torque T_j − J_y·a/r0 (nominal spin-up V/r0 of the contact)
     lon = np.column_stack([lon, lon[:, 2:6] - v.wheelset_spin_inertia * lon[:, 1:2] / r0])
     pitch = np.array([body_dof(1 + i, "pitch") for i in range(2)], dtype=np.int64)
-    scratch_f = np.zeros((4, N_FORCES))
-    scratch_o = np.zeros((4, N_POINTS, n_contact_out))
+    # the right-hand side's work arrays (allocated once: an allocation per call costs more
+    # than the track look-ups they hold)
+    scratch_qg = np.zeros((2, NDOF))
+    scratch_st = np.zeros((N_BODIES, 3))
+    scratch_lv = np.zeros(lon.shape[1])
     bump = np.array([geom.bump_clearance, geom.bump_stiffness])
     return (geom.mass, *sparse_rows(geom.spring_G), table, *sparse_rows(geom.damper_G),
             dP, doff, dnz, *sparse_rows(geom.bump_G), bump, geom.body_mass,
             geom.body_yaw_inertia, body_idx, ws, np.asarray(z_static, float), float(gyro),
             contact_args, exc_r, exc_rd, float(exc_dt), float(ramp), q_track, q_track_rate,
-            station, float(track_dt), lon, pitch, scratch_f, scratch_o)
+            station, float(track_dt), lon, pitch, int(n_contact_out), scratch_qg, scratch_st,
+            scratch_lv)
 
 
 @njit(cache=True)
@@ -490,18 +500,15 @@ def full_rhs(t, z, args, dz, y, contact_fn):
     """
     (mass, s_ptr, s_idx, s_val, el, d_ptr, d_idx, d_val, dP, doff, dnz, b_ptr, b_idx, b_val,
      bump, body_mass, body_iz, body_idx, ws, z_static, gyro, cargs, exc_r, exc_rd, exc_dt,
-     ramp, q_track, q_rate, station, track_dt, lon, pitch, sf, so) = args[:N_ARGS]
+     ramp, q_track, q_rate, station, track_dt, lon, pitch, nco, wq, st, lv) = args[:N_ARGS]
     nq = mass.shape[0]
     nd = d_ptr.shape[0] - 1
-    nco = so.shape[2]
     q = z[:nq]
     qd = z[nq:2 * nq]
     acc = dz[nq:2 * nq]
-    qg = np.empty(nq)
-    qgd = np.empty(nq)
-    st = np.empty((station.shape[1], 3))
+    qg = wq[0]
+    qgd = wq[1]
     _track_at(t, track_dt, q_track, q_rate, station, qg, qgd, st)
-    lv = np.empty(lon.shape[1])
     _lon_at(t, track_dt, lon, lv)
     speed = lv[0]
     acc_x = lv[1]
@@ -520,11 +527,14 @@ def full_rhs(t, z, args, dz, y, contact_fn):
     # linear elements
     for e in range(s_ptr.shape[0] - 1):
         delta = 0.0
-        rate = 0.0
         for k in range(s_ptr[e], s_ptr[e + 1]):
             delta += s_val[k] * (q[s_idx[k]] + qg[s_idx[k]])
-            rate += s_val[k] * (qd[s_idx[k]] + qgd[s_idx[k]])
-        f = el[e, 2] + el[e, 0] * delta + el[e, 1] * rate
+        f = el[e, 2] + el[e, 0] * delta
+        if el[e, 1] != 0.0:               # the linear elements' dampings are zero
+            rate = 0.0
+            for k in range(s_ptr[e], s_ptr[e + 1]):
+                rate += s_val[k] * (qd[s_idx[k]] + qgd[s_idx[k]])
+            f += el[e, 1] * rate
         for k in range(s_ptr[e], s_ptr[e + 1]):
             acc[s_idx[k]] -= s_val[k] * f
     # dampers (any type; Maxwell elements carry their own state)
@@ -538,7 +548,7 @@ def full_rhs(t, z, args, dz, y, contact_fn):
         o = doff[d]
         m = dnz[d]
         yd = y[base_out + d * L.NY:base_out + (d + 1) * L.NY]
-        damper_eval(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
+        _damper_eval_inline(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
         f = yd[L.Y_FORCE]
         for k in range(d_ptr[d], d_ptr[d + 1]):
             acc[d_idx[k]] -= d_val[k] * f
@@ -566,8 +576,10 @@ def full_rhs(t, z, args, dz, y, contact_fn):
         rv_r, rvd_r = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 1, t, ramp)
         rl_l, rld_l = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 2, t, ramp)
         rl_r, rld_r = rail_input(exc_r, exc_rd, exc_dt, 4 * j + 3, t, ramp)
-        forces = sf[j]
-        out = so[j]
+        # the element writes its forces and per-contact outputs straight into y
+        forces = y[fbase + j * N_FORCES:fbase + (j + 1) * N_FORCES]
+        out = y[cbase + j * N_POINTS * nco:cbase + (j + 1) * N_POINTS * nco].reshape(
+            (N_POINTS, nco))
         contact_fn(cargs, speed, q[w], q[w + 1] - z_static[j], q[w + 2], q[w + 3], qd[w],
                    qd[w + 1], qd[w + 2], qd[w + 3], qd[w + 4], rl_l, rl_r, rv_l, rv_r, rld_l,
                    rld_r, rvd_l, rvd_r, st[3 + j, 0], st[3 + j, 1], forces, out)
@@ -579,11 +591,6 @@ def full_rhs(t, z, args, dz, y, contact_fn):
         torque = lv[2 + j]
         acc[w + 4] += forces[4] + lv[6 + j]
         acc[pitch[j // 2]] += torque
-        for i in range(N_FORCES):
-            y[fbase + j * N_FORCES + i] = forces[i]
-        for p in range(N_POINTS):
-            for c in range(nco):
-                y[cbase + (j * N_POINTS + p) * nco + c] = out[p, c]
     for i in range(nq):
         dz[i] = qd[i]
         a_i = acc[i] / mass[i]
@@ -609,8 +616,8 @@ def make_full_eval(contact_fn):
     return _EVALS[key][1]
 
 
-N_ARGS = 34
-"""Entries of the right-hand side's ``args`` (:func:`kernel_args`); a 35th, the Jacobian's
+N_ARGS = 36
+"""Entries of the right-hand side's ``args`` (:func:`kernel_args`); a 37th, the Jacobian's
 colouring (:func:`coloured_full_jacobian`), is ignored by :func:`full_rhs`."""
 
 

@@ -98,7 +98,8 @@ FORCE_NAMES = ("F_x", "F_y", "F_z", "M_x", "M_y", "M_z")
 (O_N, O_XI_X, O_XI_Y, O_SPIN, O_FX, O_FY, O_MZ, O_ANGLE, O_RADIUS, O_A, O_B, O_TG, O_TGS,
  O_Y) = range(N_CONTACT_OUT)
 
-# table columns, tab[roll node, branch, column, row]; branch 0 tread, then the flange
+# table columns, tab[roll node, branch, column, row] (the element reads it as
+# tab[roll node, branch, row, column], :func:`kernel_table`); branch 0 tread, then the flange
 (C_GAP, C_SLOPE, C_ARM, C_ZREL, C_RADIUS, C_ANGLE, C_G, C_A1, C_B1, C_YWHEEL,
  C_VALID) = range(11)
 R_OFF = 9
@@ -437,8 +438,9 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
     Returns
     -------
     tuple
-        ``(tab, par, ipar, gpar)``: the tables ``(len(ROLL_NODES), n_branches, N_COLS, n)``
-        of :func:`branch_table`, the float parameters ``P_*``, the integer options (law code,
+        ``(tab, par, ipar, gpar)``: the tables of :func:`branch_table` in the element's
+        layout ``(len(ROLL_NODES), n_branches, n, N_COLS)`` (:func:`kernel_table`), the float
+        parameters ``P_*``, the integer options (law code,
         nx, ny, pressure code, spin) and ``[contact_constant or 0, *splits]``.
     """
     code, nx, ny, pcode = _law_options(law, mesh, pressure)
@@ -483,12 +485,19 @@ def wheel_rail_args(wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435,
     par[P_HALF_SPAN] = _centred(tab, C_ARM)
     ipar = np.array([code, nx, ny, pcode, int(bool(spin))], dtype=np.int64)
     gpar = np.array([g_const, *splits])
-    return (np.ascontiguousarray(tab), par, ipar, gpar)
+    return (kernel_table(tab), par, ipar, gpar)
+
+
+def kernel_table(tab):
+    """The branch tables in the element's layout ``(roll node, branch, row, column)``: the
+    columns of neighbouring rows, which one look-up reads together, lie in a few cache lines
+    (:func:`branch_table` builds them column by column)."""
+    return np.ascontiguousarray(np.swapaxes(tab, 2, 3))
 
 
 def _centred(tab, c):
     """Column c of the tread as the element reads it at u = 0, zero roll (B-spline of the
-    rows −1, 0, +1: (v₋₁ + 6v₀ + v₁)/8)."""
+    rows −1, 0, +1: (v₋₁ + 6v₀ + v₁)/8); ``tab`` in :func:`branch_table`'s layout."""
     j0, i0 = tab.shape[0] // 2, tab.shape[3] // 2
     v = tab[j0, 0, c]
     return float((v[i0 - 1] + 6.0 * v[i0] + v[i0 + 1]) / 8.0)
@@ -509,22 +518,41 @@ def static_deflection(args, wheel_load):
     vertically on each tread: ``z = −G·(Q/cos γ)^{2/3}/cos γ`` (tread G and γ at u = 0)."""
     q = float(check_range("wheel_load", wheel_load, 0.0, unit="N"))
     tab, par, _, gpar = args
+    tab = np.swapaxes(tab, 2, 3)
     g = gpar[0] if gpar[0] > 0.0 else _centred(tab, C_G)
     c = math.cos(_centred(tab, C_ANGLE))
     return -g * (q / c) ** (2.0 / 3.0) / c
 
 
 # --- compiled kernel --------------------------------------------------------------------------
+# The kernel reads the tables in the layout of :func:`kernel_table`, tab[node, branch, row,
+# column], indexed in place: views of it would cost reference counting in the compiled code.
+# The helpers are inlined (inline="always") into :func:`wheelset_contact` for the same reason.
 
-@njit(cache=True)
-def _gap_nb(tb, i, t, du):
-    """Branch gap at grid interval i, fraction t (Hermite, slopes −tan γ; linear outside)."""
-    g0 = tb[C_GAP, i]
-    g1 = tb[C_GAP, i + 1]
+@njit(cache=True, inline="always")
+def sincos_nb(x):
+    """``(sin x, cos x)``: below 0.01 rad by their Taylor polynomials to x⁷ and x⁸ (Abramowitz
+    & Stegun 4.3.65–66; the first omitted terms, x⁹/9! and x¹⁰/10!, are below 3·10⁻²² of the
+    result, so the polynomials are exact in double precision), libm above. The roll offsets
+    from a table node (≤ 0.5 mrad), the wheelset's yaw and its roll relative to the rails are
+    that small; two libm calls cost several times more."""
+    if abs(x) < 1e-2:
+        x2 = x * x
+        return (x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))),
+                1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0))))
+    return math.sin(x), math.cos(x)
+
+
+@njit(cache=True, inline="always")
+def _gap_nb(tab, j, k, i, t, du):
+    """Gap of branch k at roll node j, grid interval i, fraction t (Hermite, slopes −tan γ;
+    linear outside)."""
+    g0 = tab[j, k, i, C_GAP]
+    g1 = tab[j, k, i + 1, C_GAP]
     if g0 >= 0.5 * NO_CONTACT_GAP or g1 >= 0.5 * NO_CONTACT_GAP:
         return NO_CONTACT_GAP
-    m0 = tb[C_SLOPE, i] * du
-    m1 = tb[C_SLOPE, i + 1] * du
+    m0 = tab[j, k, i, C_SLOPE] * du
+    m1 = tab[j, k, i + 1, C_SLOPE] * du
     if t < 0.0:
         return g0 + t * m0
     if t > 1.0:
@@ -535,7 +563,7 @@ def _gap_nb(tb, i, t, du):
             + (3.0 * t2 - 2.0 * t3) * g1 + (t3 - t2) * m1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _bspline_nb(x, n):
     """Nearest node m (1 … n − 2) of the fractional row index x and the weights of rows m − 1,
     m, m + 1 of the uniform quadratic B-spline whose control values are the rows (de Boor,
@@ -547,61 +575,86 @@ def _bspline_nb(x, n):
     return m, 0.5 * (0.5 - t) ** 2, 0.75 - t * t, 0.5 * (0.5 + t) ** 2
 
 
-@njit(cache=True)
-def _spl_nb(tb, c, bw):
-    """Column c by the B-spline weights ``bw`` of :func:`_bspline_nb`."""
+@njit(cache=True, inline="always")
+def _spl_nb(tab, j, k, c, bw):
+    """Column c of branch k at roll node j by the B-spline weights ``bw`` of
+    :func:`_bspline_nb`."""
     m = bw[0]
-    return bw[1] * tb[c, m - 1] + bw[2] * tb[c, m] + bw[3] * tb[c, m + 1]
+    return bw[1] * tab[j, k, m - 1, c] + bw[2] * tab[j, k, m, c] + bw[3] * tab[j, k, m + 1, c]
 
 
-@njit(cache=True)
-def _col_nb(tb, c, bw, eps):
-    """Point column c of a roll node, ε from it: B-spline value plus the roll correction ε·R
-    (:func:`_roll_corrections`)."""
-    v = _spl_nb(tb, c, bw)
+@njit(cache=True, inline="always")
+def _col_nb(tab, j, k, c, bw, eps):
+    """Point column c of branch k at roll node j, ε from it: B-spline value plus the roll
+    correction ε·R (:func:`_roll_corrections`)."""
+    v = _spl_nb(tab, j, k, c, bw)
     if eps != 0.0:
-        v += eps * _spl_nb(tb, c + R_OFF, bw)
+        v += eps * _spl_nb(tab, j, k, c + R_OFF, bw)
     return v
 
 
-@njit(cache=True)
-def _branch_gap_nb(tb, u, dphi, u0, du):
-    """Gap of one branch of one wheel from its table at one roll node, the remaining roll
-    ``dphi`` applied as a translation of the contact region (module docstring).
+@njit(cache=True, inline="always")
+def _branch_gap_nb(tab, j, k, u, dphi, sp, cp, u0, du):
+    """Gap of branch k of one wheel from its table at roll node j, the remaining roll
+    ``dphi`` (sine ``sp``, cosine ``cp``) applied as a translation of the contact region
+    (module docstring).
 
     Returns the gap, the cell i and the fraction t of the look-up (for the point data).
     """
-    n = tb.shape[1]
+    n = tab.shape[2]
     x = (u - u0) / du
     i = min(max(int(math.floor(x)), 0), n - 2)
     lift = 0.0
     if dphi != 0.0:
         bw = _bspline_nb(x, n)
-        arm0 = _spl_nb(tb, C_ARM, bw)
-        zrel0 = _spl_nb(tb, C_ZREL, bw)
-        sp = math.sin(dphi)
-        cp = math.cos(dphi)
+        arm0 = _spl_nb(tab, j, k, C_ARM, bw)
+        zrel0 = _spl_nb(tab, j, k, C_ZREL, bw)
         u = u + arm0 * (cp - 1.0) - zrel0 * sp
         lift = arm0 * sp + zrel0 * (cp - 1.0)
         x = (u - u0) / du
         i = min(max(int(math.floor(x)), 0), n - 2)
     t = x - i
-    return _gap_nb(tb, i, t, du) + lift, i, t
+    return _gap_nb(tab, j, k, i, t, du) + lift, i, t
 
 
-@njit(cache=True)
-def _point_nb(tb, x, g_const, eps):
-    """Point data of one branch at the fractional row index x of a roll node, ε from it: γ, G,
-    a₁, b₁, r, arm, z_c, wheel coordinate (:func:`_col_nb`)."""
-    bw = _bspline_nb(x, tb.shape[1])
-    gh = g_const if g_const > 0.0 else _col_nb(tb, C_G, bw, eps)
-    return (_col_nb(tb, C_ANGLE, bw, eps), gh, _col_nb(tb, C_A1, bw, eps),
-            _col_nb(tb, C_B1, bw, eps), _col_nb(tb, C_RADIUS, bw, eps),
-            _col_nb(tb, C_ARM, bw, eps), _col_nb(tb, C_ZREL, bw, eps),
-            _spl_nb(tb, C_YWHEEL, bw))
+@njit(cache=True, inline="always")
+def _blend_nb(tab, j, k, ba, da, bb, db, w, c):
+    """Point column c of branch k blended between roll nodes j and j + 1,
+    ``(1 − s)·v_j + s·v_j+1`` (:func:`roll_weight`), each node's value as :func:`_col_nb`
+    (written out: one inlined function instead of six keeps the compilation short)."""
+    m, r = ba[0], c + R_OFF
+    va = ba[1] * tab[j, k, m - 1, c] + ba[2] * tab[j, k, m, c] + ba[3] * tab[j, k, m + 1, c]
+    if da != 0.0:
+        va += da * (ba[1] * tab[j, k, m - 1, r] + ba[2] * tab[j, k, m, r]
+                    + ba[3] * tab[j, k, m + 1, r])
+    m = bb[0]
+    vb = (bb[1] * tab[j + 1, k, m - 1, c] + bb[2] * tab[j + 1, k, m, c]
+          + bb[3] * tab[j + 1, k, m + 1, c])
+    if db != 0.0:
+        vb += db * (bb[1] * tab[j + 1, k, m - 1, r] + bb[2] * tab[j + 1, k, m, r]
+                    + bb[3] * tab[j + 1, k, m + 1, r])
+    return va + w * (vb - va)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _point_nb(tab, j, k, xa, da, xb, db, w, g_const):
+    """Point data of branch k blended between roll nodes j and j + 1 (fractional row indices
+    xa, xb, roll offsets da, db from the nodes): γ, G, a₁, b₁, r, arm, z_c, wheel
+    coordinate."""
+    ba = _bspline_nb(xa, tab.shape[2])
+    bb = _bspline_nb(xb, tab.shape[2])
+    gh = g_const if g_const > 0.0 else _blend_nb(tab, j, k, ba, da, bb, db, w, C_G)
+    ya = _spl_nb(tab, j, k, C_YWHEEL, ba)
+    return (_blend_nb(tab, j, k, ba, da, bb, db, w, C_ANGLE), gh,
+            _blend_nb(tab, j, k, ba, da, bb, db, w, C_A1),
+            _blend_nb(tab, j, k, ba, da, bb, db, w, C_B1),
+            _blend_nb(tab, j, k, ba, da, bb, db, w, C_RADIUS),
+            _blend_nb(tab, j, k, ba, da, bb, db, w, C_ARM),
+            _blend_nb(tab, j, k, ba, da, bb, db, w, C_ZREL),
+            ya + w * (_spl_nb(tab, j + 1, k, C_YWHEEL, bb) - ya))
+
+
+@njit(cache=True, inline="always")
 def roll_weight(xp, n_phi):
     """Roll cell j and the C¹ smoothstep weight ``s = w²(3 − 2w)`` of its upper node at the
     fractional node index ``xp`` (w = xp − j, clipped to [0, 1] beyond the outer nodes).
@@ -616,12 +669,15 @@ def roll_weight(xp, n_phi):
     return j, w * w * (3.0 - 2.0 * w)
 
 
-@njit(cache=True)
-def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat,
-             rail_vert, rail_lat_rate, rail_vert_rate, kappa_c, roll_rel, forces, out, side):
+@njit(cache=True, inline="always")
+def _side_nb(tab, par, ipar, gpar, sigma, speed, y, z, roll, yd, zd, rolld, s_yaw, c_yaw,
+             yawd, omega, rail_lat, rail_vert, rail_lat_rate, rail_vert_rate, kappa_c, s_rel,
+             c_rel, forces, out, side):
     """All contact branches of one wheel; adds to ``forces``, fills the tread row ``side`` and
-    the flange row ``side + 2`` of ``out`` (the flange branches summed, see the docs)."""
-    tab, par, ipar, gpar = args
+    the flange row ``side + 2`` of ``out`` (the flange branches summed, see the docs).
+
+    ``s_yaw, c_yaw``: sine and cosine of the wheelset's yaw; ``s_rel, c_rel``: of its roll
+    relative to the rails."""
     u = sigma * (y - rail_lat)
     phi_side = sigma * roll
     v_ref = max(speed, par[P_VMIN])
@@ -632,45 +688,41 @@ def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, ra
     j, w = roll_weight((phi_side - par[P_PHI0]) / par[P_DPHI], tab.shape[0])
     d0 = phi_side - (par[P_PHI0] + j * par[P_DPHI])
     d1 = d0 - par[P_DPHI]
+    s0, c0 = sincos_nb(d0)
+    s1, c1 = sincos_nb(d1)
     for jj in range(N_CONTACT_OUT):
         out[side, jj] = 0.0
         out[side + 2, jj] = 0.0
     for k in range(tab.shape[1]):
-        ta = tab[j, k]
-        tb = tab[j + 1, k]
-        g0, i0, t0 = _branch_gap_nb(ta, u, d0, u0, du)
+        g0, i0, t0 = _branch_gap_nb(tab, j, k, u, d0, s0, c0, u0, du)
         if g0 + z - rail_vert > CLEAR_GAP:
             continue              # far from contact at both nodes (they differ by < 1 mm)
-        g1, i1, t1 = _branch_gap_nb(tb, u, d1, u0, du)
+        g1, i1, t1 = _branch_gap_nb(tab, j + 1, k, u, d1, s1, c1, u0, du)
         if g0 >= 0.5 * NO_CONTACT_GAP or g1 >= 0.5 * NO_CONTACT_GAP:
             continue
         gap = g0 + w * (g1 - g0) + z - rail_vert
         if gap >= 0.0:
             continue
-        pa = _point_nb(ta, i0 + t0, g_const, d0)
-        pb = _point_nb(tb, i1 + t1, g_const, d1)
-        gam = pa[0] + w * (pb[0] - pa[0])
-        gh = pa[1] + w * (pb[1] - pa[1])
-        a1 = pa[2] + w * (pb[2] - pa[2])
-        b1 = pa[3] + w * (pb[3] - pa[3])
-        r = pa[4] + w * (pb[4] - pa[4])
-        yc = sigma * (pa[5] + w * (pb[5] - pa[5]))
-        zc = pa[6] + w * (pb[6] - pa[6])
+        gam, gh, a1, b1, r, arm, zc, y_wheel = _point_nb(tab, j, k, i0 + t0, d0, i1 + t1, d1,
+                                                         w, g_const)
+        yc = sigma * arm
         sg = math.sin(gam)
         cg = math.cos(gam)
         delta = -gap * cg
-        nf = (delta / gh) ** 1.5
-        c3 = nf ** (1.0 / 3.0)
+        # N = (δ/G)^{3/2} and the semi-axes a₁·N^{1/3}, b₁·N^{1/3}: N^{1/3} = √(δ/G)
+        c3 = math.sqrt(delta / gh)
+        nf = c3 * c3 * c3
         a = a1 * c3
         b = b1 * c3
         # slip velocity of the wheel's material point at the contact (module docstring)
-        vx = speed - speed * kappa_c * (y + yc) - yawd * yc - omega * r * math.cos(yaw)
-        vy = yd - rolld * zc - omega * r * math.sin(yaw) - rail_lat_rate
+        vx = speed - speed * kappa_c * (y + yc) - yawd * yc - omega * r * c_yaw
+        vy = yd - rolld * zc - omega * r * s_yaw - rail_lat_rate
         vz = zd + rolld * yc - rail_vert_rate
         xi_x = vx / v_ref
         xi_y = (vy * cg + sigma * vz * sg) / v_ref
+        # sin(γ − σ·φ_rel) = sin γ·cos φ_rel − σ·cos γ·sin φ_rel
         spin = ((speed * kappa_c + yawd) * cg
-                - sigma * omega * math.sin(gam - sigma * roll_rel)) / v_ref
+                - sigma * omega * (sg * c_rel - sigma * cg * s_rel)) / v_ref
         # Kalker's table covers 0.1 <= a/b <= 10: keep the area, clip the ratio there
         ac, bc = a, b
         ratio = a / b
@@ -693,22 +745,22 @@ def _side_nb(args, sigma, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, ra
         forces[4] += zc * fx + mz * ny_
         forces[5] += -yc * fx + mz * cg
         tg = abs(fx * xi_x) + abs(fy * xi_y)
-        row = out[side] if k == 0 else out[side + 2]
-        if nf > row[O_N]:         # the point's own quantities: of its most loaded branch
-            row[O_XI_X] = xi_x
-            row[O_XI_Y] = xi_y
-            row[O_SPIN] = spin
-            row[O_ANGLE] = gam
-            row[O_RADIUS] = r
-            row[O_A] = a
-            row[O_B] = b
-            row[O_Y] = pa[7] + w * (pb[7] - pa[7])
-        row[O_N] += nf
-        row[O_FX] += fx
-        row[O_FY] += fy
-        row[O_MZ] += mz
-        row[O_TG] += tg
-        row[O_TGS] += tg + abs(mz * spin)
+        p = side if k == 0 else side + 2
+        if nf > out[p, O_N]:      # the point's own quantities: of its most loaded branch
+            out[p, O_XI_X] = xi_x
+            out[p, O_XI_Y] = xi_y
+            out[p, O_SPIN] = spin
+            out[p, O_ANGLE] = gam
+            out[p, O_RADIUS] = r
+            out[p, O_A] = a
+            out[p, O_B] = b
+            out[p, O_Y] = y_wheel
+        out[p, O_N] += nf
+        out[p, O_FX] += fx
+        out[p, O_FY] += fy
+        out[p, O_MZ] += mz
+        out[p, O_TG] += tg
+        out[p, O_TGS] += tg + abs(mz * spin)
 
 
 @njit(cache=True)
@@ -749,14 +801,18 @@ def wheelset_contact(args, speed, y, z, roll, yaw, yd, zd, rolld, yawd, spin_dev
     """
     for j in range(6):
         forces[j] = 0.0
-    par = args[1]
+    tab, par, ipar, gpar = args
     omega = speed / par[P_R0] + spin_dev
     kappa_c = curvature * math.cos(cant)
     roll_rel = roll - (rail_vert_l - rail_vert_r) / (2.0 * par[P_HALF_SPAN])
-    _side_nb(args, 1.0, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat_l,
-             rail_vert_l, rail_lat_rate_l, rail_vert_rate_l, kappa_c, roll_rel, forces, out, 0)
-    _side_nb(args, -1.0, speed, y, z, roll, yd, zd, rolld, yaw, yawd, omega, rail_lat_r,
-             rail_vert_r, rail_lat_rate_r, rail_vert_rate_r, kappa_c, roll_rel, forces, out, 1)
+    s_yaw, c_yaw = sincos_nb(yaw)
+    s_rel, c_rel = sincos_nb(roll_rel)
+    _side_nb(tab, par, ipar, gpar, 1.0, speed, y, z, roll, yd, zd, rolld, s_yaw, c_yaw,
+             yawd, omega, rail_lat_l, rail_vert_l, rail_lat_rate_l, rail_vert_rate_l,
+             kappa_c, s_rel, c_rel, forces, out, 0)
+    _side_nb(tab, par, ipar, gpar, -1.0, speed, y, z, roll, yd, zd, rolld, s_yaw, c_yaw,
+             yawd, omega, rail_lat_r, rail_vert_r, rail_lat_rate_r, rail_vert_rate_r,
+             kappa_c, s_rel, c_rel, forces, out, 1)
 
 
 # --- Python convenience -----------------------------------------------------------------------
