@@ -104,8 +104,10 @@ def full_model_sections(summaries: dict) -> dict:
                            sf["max_wheel_unloading_dQ_over_Q"][i], sf["max_abs_Y_N"][i],
                            axle, s["max_wheelset_lateral_displacement_m"][i // 2] * 1e3])
         for pos, c in s["comfort"]["positions"].items():
+            cc = c["continuous_comfort_max_m_s2"]
             comfort.append([k, POSITION_LABELS.get(pos, pos), c["nmv"], c["nmv_vertical"],
-                            c["nmv_windows"], c["sperling_z"], c["sperling_y"]])
+                            c["nmv_windows"], cc["x"], cc["y"], cc["z"], c["sperling_z"],
+                            c["sperling_y"]])
         lateral.append([k, s["carbody_rms_acceleration_y_m_s2"],
                         *s["carbody_rms_acceleration_y_pivots_m_s2"],
                         *s["bogie_rms_acceleration_y_m_s2"],
@@ -121,9 +123,11 @@ def full_model_sections(summaries: dict) -> dict:
             "max |ΣY| of its wheelset (N)", "max |y| of its wheelset (mm)"])],
         "Comfort, three axes (seed 001 Table 7 positions)": [
             table(comfort, ["run", "position", "N_MV (x, y, z)", "N_MV vertical part",
-                            "5 s windows", "Sperling Wz", "Sperling Wy"]),
+                            "5 s windows", "max C_Cx (m/s²)", "max C_Cy (m/s²)",
+                            "max C_Cz (m/s²)", "Sperling Wz", "Sperling Wy"]),
             "<p>EN 12299 simplified method: Wd on x and y, Wb on z, 95th percentile of 5 s "
-            "RMS values; nan when the record is shorter than 5 s.</p>"],
+            "RMS values; continuous comfort C_C: the largest 5 s running RMS of the weighted "
+            "acceleration (every 0.1 s); nan when the record is shorter than 5 s.</p>"],
         "Lateral accelerations": [table(lateral, [
             "run", "carbody centre RMS a_y (m/s²)", "pivot 1", "pivot 2",
             "bogie 1 RMS a_y (m/s²)", "bogie 2", "max |a_q| (m/s²)"])],
@@ -178,6 +182,7 @@ def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress:
     pngs = vehicle_figures(runs, out)
     ride = [[k, s["carbody_rms_acceleration_z_m_s2"], *s["carbody_rms_acceleration_z_pivots_m_s2"],
              s["bogie_rms_acceleration_z_m_s2"][0], s["comfort"]["nmv_vertical"],
+             s["comfort"]["positions"]["centre"]["continuous_comfort_max_m_s2"]["z"],
              s["comfort"]["sperling_z"], s["max_wheel_unloading_dQ_over_Q"],
              s["energy_balance_error"], s["real_time_factor"]] for k, s in summaries.items()]
     rows = [r for k, s in summaries.items() for r in _damper_rows(k, s)]
@@ -191,7 +196,8 @@ def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress:
         "Scenario": [scenario_text(sc)],
         "Ride and safety": [table(ride, [
             "primary damper", "carbody centre RMS a_z (m/s²)", "pivot 1", "pivot 2",
-            "bogie 1 RMS a_z (m/s²)", "N_MV vertical part", "Sperling Wz", "max ΔQ/Q",
+            "bogie 1 RMS a_z (m/s²)", "N_MV vertical part", "max C_Cz, centre (m/s²)",
+            "Sperling Wz", "max ΔQ/Q",
             "energy balance error", "real-time factor"]),
             *_comfort_unavailable(summaries)],
         "Primary dampers, mean of 8": [table(means, [

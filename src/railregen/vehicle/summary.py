@@ -7,7 +7,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from railregen.analysis.comfort import nmv_simplified, sperling_index
+from railregen.analysis.comfort import continuous_comfort, nmv_simplified, sperling_index
 from railregen.analysis.power import damper_power_stats
 from railregen.analysis.spectra import spectra_summary, vehicle_spectra
 from railregen.errors import RailregenInputError
@@ -47,7 +47,8 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
         wz = _nan_safe(sperling_index, a, fs, "vertical", reasons=why)
         comfort[label] = {"nmv_vertical": float("nan") if nmv is None else nmv.nmv,
                           "nmv_windows": 0 if nmv is None else nmv.n_windows,
-                          "sperling_z": float("nan") if wz is None else wz}
+                          "sperling_z": float("nan") if wz is None else wz,
+                          "continuous_comfort_max_m_s2": continuous_comfort_max(fs, why, z=a)}
     q = ds["wheel_load"].values[w]
     q0 = ds["wheel_load_static"].values
     rail = ds["rail_work"].values
@@ -140,6 +141,18 @@ def _nan_safe(fn, *args, reasons: list | None = None, **kw):
         return None
 
 
+def continuous_comfort_max(fs: float, reasons: list, **acceleration) -> dict:
+    """Largest EN 12299 continuous comfort C_Cx, C_Cy, C_Cz [m/s²] (5 s running RMS of the
+    Wd / Wb weighted floor acceleration, every 0.1 s; :func:`~railregen.analysis.comfort.
+    continuous_comfort`) per axis given as ``x=…, y=…, z=…``; NaN, with the reason appended to
+    ``reasons``, when the record is shorter than one window."""
+    out = {}
+    for axis, a in acceleration.items():
+        cc = _nan_safe(continuous_comfort, a, fs, axis, reasons=reasons)
+        out[axis] = float("nan") if cc is None or cc[1].size == 0 else float(np.max(cc[1]))
+    return out
+
+
 def damper_summaries(ds: xr.Dataset, w: slice) -> list[dict]:
     """Per damper over the evaluation window ``w``: name, type and
     :func:`railregen.analysis.power.damper_power_stats` (both models)."""
@@ -187,7 +200,8 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
             "nmv_windows": nmv.n_windows if nmv is not None else 0,
             "nmv_vertical": nmv_z.nmv if nmv_z is not None else float("nan"),
             "sperling_z": float("nan") if wz is None else wz,
-            "sperling_y": float("nan") if wy is None else wy}
+            "sperling_y": float("nan") if wy is None else wy,
+            "continuous_comfort_max_m_s2": continuous_comfort_max(fs, why, x=ax, y=ay, z=az)}
     dofs = list(ds["dof"].values)
     acc = ds["qddot"].values[w]
     q = ds["q"].values[w]

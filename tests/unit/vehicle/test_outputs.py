@@ -83,3 +83,57 @@ def test_comfort_unavailable_lists_the_short_record(runs):
     why = s["comfort"]["unavailable"]
     assert any("shorter than run_in 0 s + one 5 s window" in r for r in why)
     assert not any("too low" in r for r in why)
+
+
+def test_continuous_comfort_max_from_the_record():
+    """EN 12299 continuous comfort in the summary: the largest 5 s running RMS of the
+    Wb-weighted carbody acceleration, recomputed here with scipy's sosfilt and a cumulative-sum
+    window at every sample (the summary samples it every 0.1 s, so it is at most this and
+    close to it)."""
+    from scipy.signal import sosfilt
+
+    from railregen.analysis.comfort import weighting_sos
+    from railregen.vehicle.summary import evaluation_slice
+
+    ds = simulate(scenario_from_dict({"primary_damper": "linear", "length": 800,
+                                      "run_in": 100}))
+    s = run_summary(ds)
+    w = evaluation_slice(ds)
+    t = ds["time"].values[w]
+    fs = (t.size - 1) / (t[-1] - t[0])
+    for pos in ("centre", "pivot1", "pivot2"):
+        a = ds[f"carbody_acceleration_{pos}"].values[w]
+        aw = sosfilt(weighting_sos("Wb", fs), a)
+        n = int(round(5.0 * fs))
+        c = np.concatenate([[0.0], np.cumsum(aw**2)])
+        running = np.sqrt((c[n:] - c[:-n]) / n)
+        got = s["comfort"]["positions"][pos]["continuous_comfort_max_m_s2"]["z"]
+        assert running.max() * 0.98 <= got <= running.max() * (1 + 1e-9), pos
+    assert s["comfort"]["unavailable"] == []
+
+
+def test_continuous_comfort_of_the_3d_model_has_three_axes():
+    """The 3-D summary's C_Cx, C_Cy (Wd) and C_Cz (Wb) at the three positions, as above."""
+    from scipy.signal import sosfilt
+
+    from railregen.analysis.comfort import weighting_sos
+    from railregen.vehicle.full_run import simulate_full
+    from railregen.vehicle.summary import evaluation_slice
+
+    ds = simulate_full(scenario_from_dict({"model": "full", "length": 540, "run_in": 20,
+                                           "primary_damper": "linear"}))
+    s = run_summary(ds)
+    w = evaluation_slice(ds)
+    t = ds["time"].values[w]
+    fs = (t.size - 1) / (t[-1] - t[0])
+    for pos in ("centre", "pivot1", "pivot2"):
+        cc = s["comfort"]["positions"][pos]["continuous_comfort_max_m_s2"]
+        for axis, var, weighting in (("x", f"carbody_acceleration_x_{pos}", "Wd"),
+                                     ("y", f"carbody_acceleration_y_{pos}", "Wd"),
+                                     ("z", f"carbody_acceleration_{pos}", "Wb")):
+            aw = sosfilt(weighting_sos(weighting, fs), ds[var].values[w])
+            n = int(round(5.0 * fs))
+            c = np.concatenate([[0.0], np.cumsum(aw**2)])
+            top = np.sqrt((c[n:] - c[:-n]) / n).max()
+            assert top * 0.98 <= cc[axis] <= top * (1 + 1e-9), (pos, axis)
+        assert cc["y"] > 0 and cc["z"] > 0
