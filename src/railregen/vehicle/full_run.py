@@ -27,8 +27,6 @@ from railregen.damper import layout as L
 from railregen.damper.kernel import initial_state, n_states, state_scales
 from railregen.errors import RailregenInputError
 from railregen.solver.colouring import colouring_arrays, greedy_colouring, sparsity_pattern
-from railregen.solver.explicit import integrate_explicit
-from railregen.solver.integrators import integrate_blocks
 from railregen.track.geometry import uncompensated_lateral_acceleration
 from railregen.vehicle.full import (
     BODIES,
@@ -67,9 +65,6 @@ the Hertz contact (≈ 1 150 rad/s) sits at h·|λ| ≈ 2.3 with the vertical mo
 the step-size control lets a round-off perturbation grow to the tolerance level (measured: the
 still vehicle's wheelset bounce grows from 1e-16 m to 1e-7 m in 0.8 s, 0.4 m/s²; also at
 1.6 ms); at 1.3 ms and below it stays at round-off (2e-11 m/s² after 4 s)."""
-
-CHUNK_S = 1.0
-"""Simulated time per call of the compiled integrator [s]; progress is reported in between."""
 
 RAIL_SIGNALS_PER_WHEELSET = ("left_vertical", "right_vertical", "left_lateral", "right_lateral")
 """Order of the four rail inputs of each wheelset in the excitation arrays."""
@@ -367,47 +362,19 @@ def solver_method(sc: Scenario, sysd: dict) -> str:
 
 def integrate_full(sc: Scenario, sysd: dict, t_out: np.ndarray, z0: np.ndarray | None = None,
                    progress: Callable[[float, float], None] | None = None):
-    """Integrate over ``t_out`` in chunks of :data:`CHUNK_S` (as ``run._integrate``).
+    """Integrate the 3-D model over ``t_out`` (:func:`railregen.vehicle.run.
+    integrate_in_chunks`; explicit step at most :data:`EXPLICIT_MAX_STEP`).
 
     Returns ``Z, Y, E, stats`` (states, outputs, integrated damper powers, solver counters).
     """
-    method = solver_method(sc, sysd)
-    nd = len(sysd["configs"])
-    n_power = nd * N_POW
-    ny = sysd["ny"]
-    per = max(int(round(CHUNK_S * sc.solver.sample_rate)), 1)
-    z = sysd["z0"] if z0 is None else np.asarray(z0, float)
-    atol = sysd["atol_scale"] * sc.solver.rtol
-    parts_z, parts_y, parts_e = [], [], []
-    stats = np.zeros(6, dtype=np.int64)
-    e0 = np.zeros(n_power)
-    k = 0
-    while k < t_out.size - 1:
-        chunk = t_out[k:min(k + per, t_out.size - 1) + 1]
-        if method == "dopri5":
-            Z, Y, E, st = integrate_explicit(sysd["eval"], sysd["args"], z, chunk, ny, 0,
-                                             n_power - 1, sc.solver.rtol, atol,
-                                             min(sc.solver.max_step, EXPLICIT_MAX_STEP),
-                                             50_000_000)
-        else:
-            Z, Y, E, st = integrate_blocks(
-                sysd["eval"], sysd["jacobian"], sysd["args"], z, chunk, ny, 0, n_power - 1,
-                sc.solver.rtol, atol, sc.solver.max_step, 0, 50_000_000, sysd["n_head"],
-                sysd["damper_offsets"], sysd["damper_sizes"])
-        stats[:5] += st[:5]
-        if st[5]:
-            raise RuntimeError(f"full vehicle integration gave up after {stats[0]} steps "
-                               f"at t = {chunk[Z.shape[0] - 1]:.4f} s")
-        first = 0 if k == 0 else 1
-        parts_z.append(Z[first:])
-        parts_y.append(Y[first:])
-        parts_e.append(E[first:] + e0)
-        e0 = e0 + E[-1]
-        z = Z[-1].copy()
-        k += chunk.size - 1
-        if progress is not None:
-            progress(float(t_out[k]), float(t_out[-1]))
-    return np.concatenate(parts_z), np.concatenate(parts_y), np.concatenate(parts_e), stats
+    from railregen.vehicle.run import integrate_in_chunks
+
+    return integrate_in_chunks(
+        sc, sysd, t_out, method=solver_method(sc, sysd), rhs=sysd["eval"],
+        jacobian=sysd["jacobian"], ny=sysd["ny"],
+        last_power=len(sysd["configs"]) * N_POW - 1,
+        explicit_max_step=min(sc.solver.max_step, EXPLICIT_MAX_STEP), z0=z0,
+        progress=progress, model="full vehicle")
 
 
 WHEELS = tuple(f"wheelset{j + 1}.{side}" for j in range(4) for side in ("left", "right"))

@@ -229,36 +229,45 @@ def solver_method(sc: Scenario, sysd: dict) -> str:
     return "dopri5"
 
 
-def _integrate(sc: Scenario, sysd: dict, t_out: np.ndarray, ny: int, n_power: int,
-               progress: Callable[[float, float], None] | None):
-    """Run the compiled integrator over ``t_out`` in chunks of :data:`CHUNK_S` simulated seconds.
+def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, *, method: str, rhs,
+                        jacobian, ny: int, last_power: int, explicit_max_step: float,
+                        z0: np.ndarray | None = None,
+                        progress: Callable[[float, float], None] | None = None,
+                        model: str = "vehicle"):
+    """Run a compiled integrator over ``t_out`` in chunks of :data:`CHUNK_S` simulated seconds
+    (either model: ``rhs`` / ``jacobian`` its compiled right-hand side and Jacobian).
 
-    Each chunk restarts from the previous chunk's final state (which the integrator lands on
-    exactly), energies are carried over, and the solver counters are summed. Between chunks
+    ``method``: ``"dopri5"``, Dormand–Prince 5(4) with steps up to ``explicit_max_step``,
+    or ``"tr-bdf2"``, the block-structured TR-BDF2 (the model's ``solver_method``). Outputs
+    ``0 … last_power`` are integrated in time (the damper energies). Each chunk restarts from
+    the previous chunk's final state (which the integrator lands on exactly), energies are
+    carried over, and the solver counters are summed. Between chunks
     ``progress(simulated_s, total_s)`` is called.
+
+    Returns ``Z, Y, E, stats`` (states, outputs, integrated outputs, solver counters).
     """
-    method = solver_method(sc, sysd)
     per = max(int(round(CHUNK_S * sc.solver.sample_rate)), 1)
-    z = sysd["z0"]
+    z = sysd["z0"] if z0 is None else np.asarray(z0, float)
+    atol = sysd["atol_scale"] * sc.solver.rtol
     parts_z, parts_y, parts_e = [], [], []
     stats = np.zeros(6, dtype=np.int64)
-    e0 = np.zeros(n_power + 1)
+    e0 = np.zeros(last_power + 1)
     k = 0
     while k < t_out.size - 1:
         chunk = t_out[k:min(k + per, t_out.size - 1) + 1]
         if method == "dopri5":
-            Z, Y, E, st = integrate_explicit(
-                vertical_eval, sysd["args"], z, chunk, ny, 0, n_power, sc.solver.rtol,
-                sysd["atol_scale"] * sc.solver.rtol, sc.solver.max_step, 50_000_000)
+            Z, Y, E, st = integrate_explicit(rhs, sysd["args"], z, chunk, ny, 0, last_power,
+                                             sc.solver.rtol, atol, explicit_max_step,
+                                             50_000_000)
         else:
             # block-structured iteration matrix: vehicle states, then each damper's own states
             Z, Y, E, st = integrate_blocks(
-                vertical_eval, vertical_jacobian, sysd["args"], z, chunk, ny, 0, n_power,
-                sc.solver.rtol, sysd["atol_scale"] * sc.solver.rtol, sc.solver.max_step, 0,
-                50_000_000, sysd["n_head"], sysd["damper_offsets"], sysd["damper_sizes"])
+                rhs, jacobian, sysd["args"], z, chunk, ny, 0, last_power, sc.solver.rtol,
+                atol, sc.solver.max_step, 0, 50_000_000, sysd["n_head"],
+                sysd["damper_offsets"], sysd["damper_sizes"])
         stats[:5] += st[:5]
         if st[5]:
-            raise RuntimeError(f"vehicle integration gave up after {stats[0]} steps "
+            raise RuntimeError(f"{model} integration gave up after {stats[0]} steps "
                                f"at t = {chunk[Z.shape[0] - 1]:.4f} s")
         first = 0 if k == 0 else 1
         parts_z.append(Z[first:])
@@ -270,6 +279,16 @@ def _integrate(sc: Scenario, sysd: dict, t_out: np.ndarray, ny: int, n_power: in
         if progress is not None:
             progress(float(t_out[k]), float(t_out[-1]))
     return np.concatenate(parts_z), np.concatenate(parts_y), np.concatenate(parts_e), stats
+
+
+def _integrate(sc: Scenario, sysd: dict, t_out: np.ndarray, ny: int, n_power: int,
+               progress: Callable[[float, float], None] | None):
+    """The vertical model over ``t_out`` (:func:`integrate_in_chunks`; outputs
+    ``0 … n_power`` integrated)."""
+    return integrate_in_chunks(sc, sysd, t_out, method=solver_method(sc, sysd),
+                               rhs=vertical_eval, jacobian=vertical_jacobian, ny=ny,
+                               last_power=n_power, explicit_max_step=sc.solver.max_step,
+                               progress=progress)
 
 
 def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = None
