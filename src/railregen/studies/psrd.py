@@ -526,47 +526,51 @@ def _seed_rows(data: dict, size: PsrdSize) -> list[list]:
     return rows
 
 
-def _table7_rows(tracks: dict, size: PsrdSize) -> list[list]:
-    """Seed 001 Table 7 beside ours: N_MV (x, y, z) at the three positions, per track."""
-    rows = []
+def _track_runs(tracks: dict, size: PsrdSize):
+    """(track label, curve, damper, figures) of every run of the 3-D part, tracks in the
+    size's order, conventional then PSRD."""
     for curve in size.tracks:
         for damper in DAMPERS:
             d = tracks[damper].get(curve)
-            if d is None:
-                continue
-            seed = SEED001_TABLE7[TABLE7_DAMPER[damper]][curve]
-            rows.append([f"{TRACK_LABELS[curve]} ({curve})", TABLE7_DAMPER[damper],
-                         *[f"{x:.5f}" for x in seed], *[d["nmv"][p] for p in POSITIONS],
-                         *[pct(d["nmv"][p] / x - 1, 3) for p, x in zip(POSITIONS, seed,
-                                                                        strict=True)],
-                         d["nmv_windows"]])
+            if d is not None:
+                yield f"{TRACK_LABELS[curve]} ({curve})", curve, damper, d
+
+
+def _track_pairs(tracks: dict, size: PsrdSize):
+    """(track label, curve, conventional, PSRD) of every track that has both runs."""
+    for curve in size.tracks:
+        lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
+        if lin is not None and ps is not None:
+            yield f"{TRACK_LABELS[curve]} ({curve})", curve, lin, ps
+
+
+def _table7_rows(tracks: dict, size: PsrdSize) -> list[list]:
+    """Seed 001 Table 7 beside ours: N_MV (x, y, z) at the three positions, per track."""
+    rows = []
+    for label, curve, damper, d in _track_runs(tracks, size):
+        seed = SEED001_TABLE7[TABLE7_DAMPER[damper]][curve]
+        rows.append([label, TABLE7_DAMPER[damper], *[f"{x:.5f}" for x in seed],
+                     *[d["nmv"][p] for p in POSITIONS],
+                     *[pct(d["nmv"][p] / x - 1, 3) for p, x in zip(POSITIONS, seed,
+                                                                    strict=True)],
+                     d["nmv_windows"]])
     return rows
 
 
 def _nmv_change_rows(tracks: dict, size: PsrdSize) -> list[list]:
     """PSRD against conventional, relative N_MV change per track and position (§3.3)."""
     rows = []
-    for curve in size.tracks:
-        lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
-        if lin is None or ps is None:
-            continue
+    for label, curve, lin, ps in _track_pairs(tracks, size):
         seed = [SEED001_TABLE7["psrd"][curve][i] / SEED001_TABLE7["conventional"][curve][i] - 1
                 for i in range(3)]
         ours = [ps["nmv"][p] / lin["nmv"][p] - 1 for p in POSITIONS]
-        rows.append([f"{TRACK_LABELS[curve]} ({curve})", *[pct(x, 2) for x in seed],
-                     *[pct(x, 2) for x in ours]])
+        rows.append([label, *[pct(x, 2) for x in seed], *[pct(x, 2) for x in ours]])
     return rows
 
 
 def _wear_rows(tracks: dict, size: PsrdSize) -> list[list]:
-    rows = []
-    for curve in size.tracks:
-        for damper in DAMPERS:
-            d = tracks[damper].get(curve)
-            if d is not None:
-                rows.append([f"{TRACK_LABELS[curve]} ({curve})", damper, *d["t_gamma_rms_N"],
-                             d["t_gamma_rms_mean_N"]])
-    return rows
+    return [[label, damper, *d["t_gamma_rms_N"], d["t_gamma_rms_mean_N"]]
+            for label, _, damper, d in _track_runs(tracks, size)]
 
 
 def _wear_change(lin: dict, ps: dict) -> list[str]:
@@ -580,12 +584,7 @@ def _wear_change(lin: dict, ps: dict) -> list[str]:
 
 
 def _wear_change_rows(tracks: dict, size: PsrdSize) -> list[list]:
-    rows = []
-    for curve in size.tracks:
-        lin, ps = tracks["linear"].get(curve), tracks["psrd"].get(curve)
-        if lin is not None and ps is not None:
-            rows.append([f"{TRACK_LABELS[curve]} ({curve})", *_wear_change(lin, ps)])
-    return rows
+    return [[label, *_wear_change(lin, ps)] for label, _, lin, ps in _track_pairs(tracks, size)]
 
 
 def _track_power_rows(tracks: dict, size: PsrdSize) -> list[list]:
@@ -604,15 +603,9 @@ def _track_power_rows(tracks: dict, size: PsrdSize) -> list[list]:
 
 
 def _track_safety_rows(tracks: dict, size: PsrdSize) -> list[list]:
-    rows = []
-    for curve in size.tracks:
-        for damper in DAMPERS:
-            d = tracks[damper].get(curve)
-            if d is not None:
-                rows.append([f"{TRACK_LABELS[curve]} ({curve})", damper, d["carbody_rms_z"],
-                             d["carbody_rms_y"], d["max_Y_over_Q"], d["max_wheel_unloading"],
-                             d["max_uncompensated_m_s2"], d["wall_time_s"]])
-    return rows
+    return [[label, damper, d["carbody_rms_z"], d["carbody_rms_y"], d["max_Y_over_Q"],
+             d["max_wheel_unloading"], d["max_uncompensated_m_s2"], d["wall_time_s"]]
+            for label, _, damper, d in _track_runs(tracks, size)]
 
 
 def _track_plots(tracks: dict, size: PsrdSize) -> list[str]:
