@@ -438,10 +438,10 @@ def kernel_args(geom: FullGeometry, v: FullVehicleConfig, dP, doff, dnz, contact
             scratch_lv)
 
 
-@njit(cache=True)
-def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
-    """Linear interpolation of the track tables at time ``t`` into ``qg``, ``qgd``, ``st``."""
-    n = q_track.shape[0]
+@njit(inline="always")
+def _table_cell(t, dt, n):
+    """Row k and weight w of linear interpolation at time ``t`` in a table of ``n`` rows every
+    ``dt``: rows k, k + 1 with weights 1 − w, w; held at the ends (0 ≤ k ≤ n − 2, w ≤ 1)."""
     u = t / dt
     k = int(u)
     if k > n - 2:
@@ -451,6 +451,13 @@ def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
     w = u - k
     if w > 1.0:
         w = 1.0
+    return k, w
+
+
+@njit(cache=True)
+def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
+    """Linear interpolation of the track tables at time ``t`` into ``qg``, ``qgd``, ``st``."""
+    k, w = _table_cell(t, dt, q_track.shape[0])
     for i in range(q_track.shape[1]):
         qg[i] = (1.0 - w) * q_track[k, i] + w * q_track[k + 1, i]
         qgd[i] = (1.0 - w) * q_rate[k, i] + w * q_rate[k + 1, i]
@@ -462,16 +469,7 @@ def _track_at(t, dt, q_track, q_rate, station, qg, qgd, st):
 @njit(cache=True)
 def _lon_at(t, dt, lon, out):
     """Linear interpolation of the longitudinal table (V, a, axle torques) at time ``t``."""
-    n = lon.shape[0]
-    u = t / dt
-    k = int(u)
-    if k > n - 2:
-        k = n - 2
-    if k < 0:
-        k = 0
-    w = u - k
-    if w > 1.0:
-        w = 1.0
+    k, w = _table_cell(t, dt, lon.shape[0])
     for i in range(lon.shape[1]):
         out[i] = lon[k, i] + w * (lon[k + 1, i] - lon[k, i])
 
