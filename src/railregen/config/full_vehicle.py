@@ -8,17 +8,14 @@ longitudinal and lateral suspension. Heights are above the rail top [m].
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 from typing import Annotated
 
-import yaml
 from pydantic import Field
 
 from railregen.config.damper import BilinearDamper, _q
 from railregen.config.errors import validate
-from railregen.config.vehicle import VehicleConfig
-from railregen.errors import RailregenInputError
+from railregen.config.vehicle import VehicleConfig, vehicle_yaml
 
 _I = _q("kg*m^2", gt=0, le=1e8)
 _H = _q("m", gt=0, le=5)
@@ -108,18 +105,8 @@ its 3-D counterpart, so ``vehicle: crh380a`` works with both models)."""
 
 def load_full_vehicle(name_or_path: str | Path) -> FullVehicleConfig:
     """3-D vehicle preset by name (``crh380a``, ``crh380a-full``), or a YAML file."""
-    label = str(name_or_path)
-    if isinstance(name_or_path, str) and name_or_path in FULL_VEHICLE_PRESETS:
-        text = (resources.files("railregen.config") / "presets" / "vehicles"
-                / f"{FULL_VEHICLE_PRESETS[name_or_path]}.yaml").read_text()
-    else:
-        path = Path(name_or_path)
-        if not (path.suffix.lower() in (".yaml", ".yml") and path.is_file()):
-            raise RailregenInputError(
-                f"vehicle = {label!r}: unknown full-model vehicle preset or file (allowed "
-                f"presets: {', '.join(FULL_VEHICLE_PRESETS)}; or a path to a .yaml file)")
-        text = path.read_text()
-    return full_vehicle_from_dict(yaml.safe_load(text))
+    return full_vehicle_from_dict(vehicle_yaml(name_or_path, FULL_VEHICLE_PRESETS,
+                                               "full-model vehicle"))
 
 
 def full_vehicle_from_dict(data: dict) -> FullVehicleConfig:

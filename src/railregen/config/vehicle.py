@@ -66,20 +66,25 @@ class VehicleConfig(_Model):
 VEHICLE_PRESETS = ("crh380a",)
 
 
-def load_vehicle(name_or_path: str | Path) -> VehicleConfig:
-    """Vehicle preset by name, or a YAML file."""
-    label = str(name_or_path)
-    if isinstance(name_or_path, str) and name_or_path in VEHICLE_PRESETS:
+def vehicle_yaml(name_or_path: str | Path, presets: dict, what: str = "vehicle") -> dict:
+    """The mapping of a vehicle preset (``presets``: accepted name → preset file stem) or of a
+    YAML file; one-line error naming ``vehicle`` for anything else."""
+    if isinstance(name_or_path, str) and name_or_path in presets:
         text = (resources.files("railregen.config") / "presets" / "vehicles"
-                / f"{name_or_path}.yaml").read_text()
+                / f"{presets[name_or_path]}.yaml").read_text()
     else:
         path = Path(name_or_path)
         if not (path.suffix.lower() in (".yaml", ".yml") and path.is_file()):
             raise RailregenInputError(
-                f"vehicle = {label!r}: unknown vehicle preset or file (allowed presets: "
-                f"{', '.join(VEHICLE_PRESETS)}; or a path to a .yaml file)")
+                f"vehicle = {str(name_or_path)!r}: unknown {what} preset or file (allowed "
+                f"presets: {', '.join(presets)}; or a path to a .yaml file)")
         text = path.read_text()
-    return vehicle_from_dict(yaml.safe_load(text))
+    return yaml.safe_load(text)
+
+
+def load_vehicle(name_or_path: str | Path) -> VehicleConfig:
+    """Vehicle preset by name, or a YAML file."""
+    return vehicle_from_dict(vehicle_yaml(name_or_path, {n: n for n in VEHICLE_PRESETS}))
 
 
 def vehicle_from_dict(data: dict) -> VehicleConfig:

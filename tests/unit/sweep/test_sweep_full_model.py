@@ -178,3 +178,10 @@ def test_vehicle_mapping_errors_name_the_field():
     # the vertical model's vehicle has no 3-D fields
     with pytest.raises(RailregenInputError, match="vehicle"):
         scenario_from_dict({"vehicle": data})
+    # an unknown preset name, for either model: one line naming the field and the presets
+    with pytest.raises(RailregenInputError,
+                       match=r"vehicle = 'crh400': unknown vehicle preset .*crh380a;"):
+        scenario_from_dict({"vehicle": "crh400"})
+    with pytest.raises(RailregenInputError, match=r"vehicle = 'crh400': unknown full-model "
+                                                  r"vehicle preset .*crh380a, crh380a-full;"):
+        scenario_from_dict({"model": "full", "vehicle": "crh400"})
