@@ -37,6 +37,7 @@ Fig. 8b–d, g per band: RMS damper velocity and force, axle torque, motor angul
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -236,52 +237,42 @@ def full_spec(size: HerdSize) -> dict:
     }
 
 
-def _pv_extras(part, run_hash: str, pos: str) -> dict:
+def _pv_extras(nc_path: Path, pos: str) -> dict:
     """Power–velocity bins (:func:`railregen.studies.common.power_velocity`) of the dampers of
-    one position over the evaluation window of a run, computed once
-    (``<part>/extras/<hash>.<pos>.pv.json``); works for either model."""
-    import json
-
+    one position over the evaluation window of a run; either model. Cached by the caller
+    (``Part.extras(run, …, f"{pos}.pv")``)."""
     import xarray as xr
 
-    from railregen.io import write_json
     from railregen.studies.common import power_velocity
     from railregen.vehicle.summary import evaluation_slice
 
-    path = part.folder / "extras" / f"{run_hash}.{pos}.pv.json"
-    if path.is_file():
-        return json.loads(path.read_text())
-    with xr.open_dataset(part.folder / "runs" / f"{run_hash}.nc", engine="h5netcdf") as ds:
+    with xr.open_dataset(nc_path, engine="h5netcdf") as ds:
         w = evaluation_slice(ds)
-        idx = [i for i, n in enumerate(str(x) for x in ds["damper"].values)
-               if n.startswith(f"{pos}.")]
-        data = power_velocity(ds["damper_velocity"].values[w][:, idx],
+        idx = _position_index(ds, pos)
+        return power_velocity(ds["damper_velocity"].values[w][:, idx],
                               ds["damper_power_in"].values[w][:, idx],
                               ds["damper_power_out"].values[w][:, idx])
-    write_json(data, path)
-    return data
 
 
-def _profile_traces(part, run_hash: str, pos: str) -> dict:
+def _position_index(ds, pos: str) -> list[int]:
+    """Dataset indices of the dampers named ``<pos>.…`` (not ``secondary_lateral.…``)."""
+    return [i for i, n in enumerate(str(x) for x in ds["damper"].values)
+            if n.startswith(f"{pos}.")]
+
+
+def _profile_traces(nc_path: Path, pos: str) -> dict:
     """Seed 002 Fig. 8b–d, g from a profile run's Dataset, per 50 km/h band of the evaluation
     window (each sample by its speed): RMS velocity and RMS force of the HERDs of ``pos``, the
     mean axle torque and motor angular acceleration (gear ratio × wheelset angular
-    acceleration) over the motored wheelsets, the mean tractive force; computed once
-    (``<part>/extras/<hash>.<pos>.profile.json``)."""
-    import json
-
+    acceleration) over the motored wheelsets, the mean tractive force. Cached by the caller
+    (``Part.extras(run, …, f"{pos}.profile")``)."""
     import xarray as xr
 
-    from railregen.io import write_json
     from railregen.vehicle.summary import SPEED_BAND_KMH, evaluation_slice
 
-    path = part.folder / "extras" / f"{run_hash}.{pos}.profile.json"
-    if path.is_file():
-        return json.loads(path.read_text())
-    with xr.open_dataset(part.folder / "runs" / f"{run_hash}.nc", engine="h5netcdf") as ds:
+    with xr.open_dataset(nc_path, engine="h5netcdf") as ds:
         w = evaluation_slice(ds)
-        idx = [i for i, n in enumerate(str(x) for x in ds["damper"].values)
-               if n.startswith(f"{pos}.")]
+        idx = _position_index(ds, pos)
         kmh = 3.6 * ds["speed"].values[w]
         v = ds["damper_velocity"].values[w][:, idx]
         f = ds["damper_force"].values[w][:, idx]
@@ -307,7 +298,6 @@ def _profile_traces(part, run_hash: str, pos: str) -> dict:
         out["bands"].append(row)
     out["rms_velocity_m_s"] = float(np.sqrt(np.mean(v ** 2)))
     out["rms_force_N"] = float(np.sqrt(np.mean(f ** 2)))
-    write_json(out, path)
     return out
 
 def _position_means(dampers: list[dict], pos: str) -> dict:
@@ -365,16 +355,19 @@ def _collect_full(part, size: HerdSize) -> dict:
         prof = row["speed_profile"]
         if isinstance(prof, str) and prof not in ("", "None", "nan"):  # None reads as 'None'
             rec.update(_profile_record(s, pos))
-            rec["traces"] = _profile_traces(part, row["run"], pos)
+            rec["traces"] = part.extras(row["run"], partial(_profile_traces, pos=pos),
+                                          f"{pos}.profile")
             out["profile"][pos] = rec
         elif str(row["model"]) == "vertical":
             out["vertical"][pos] = rec
         else:
             curve = str(row["curve"])
             if curve in pv_curves:
-                rec["power_velocity"] = _pv_extras(part, row["run"], pos)
+                rec["power_velocity"] = part.extras(
+                    row["run"], partial(_pv_extras, pos=pos), f"{pos}.pv")
             out["curves"][pos][curve] = rec
     return out
+
 
 def fast_path_table(size: HerdSize):
     """FRF × PSD over the whole grid: absorbed power and RMS velocity per position, and the

@@ -227,6 +227,13 @@ def fast_path_table(size: PsrdSize):
     return pd.DataFrame(rows)
 
 
+def _primary_dampers(s: dict) -> list[dict]:
+    """Name, mean powers, efficiency and RMS velocity of each primary damper of a summary."""
+    return [{k: d[k] for k in ("name", "mean_input_power_W", "mean_output_power_W",
+                               "efficiency", "rms_velocity_m_s")}
+            for d in s["dampers"] if d["name"].startswith("primary.")]
+
+
 def _collect(part, fd) -> dict:
     """Per damper and speed: the figures of the report from summaries, extras, fast path."""
     out: dict = {d: {} for d in DAMPERS}
@@ -250,9 +257,7 @@ def _collect(part, fd) -> dict:
             "mean_output_power_W": prim["mean_output_power_W"],
             "efficiency": prim["efficiency"],
             "rms_velocity_m_s": prim["rms_velocity_m_s"],
-            "dampers": [{k: d[k] for k in ("name", "mean_input_power_W", "mean_output_power_W",
-                                           "efficiency", "rms_velocity_m_s")}
-                        for d in s["dampers"] if d["name"].startswith("primary")],
+            "dampers": _primary_dampers(s),
             "max_wheel_unloading": s["max_wheel_unloading_dQ_over_Q"],
             "energy_balance_error": s["energy_balance_error"],
             "fd_power_W": float(f["primary_mean_power_W"]),
@@ -285,9 +290,7 @@ def _collect_tracks(part) -> dict:
             "mean_output_power_W": prim["mean_output_power_W"],
             "efficiency": prim["efficiency"],
             "rms_velocity_m_s": prim["rms_velocity_m_s"],
-            "dampers": [{k: d[k] for k in ("name", "mean_input_power_W", "mean_output_power_W",
-                                           "efficiency", "rms_velocity_m_s")}
-                        for d in s["dampers"] if d["name"].startswith("primary")],
+            "dampers": _primary_dampers(s),
             "max_Y_over_Q": float(np.nanmax([num(x) for x in s["safety"]["max_abs_Y_over_Q"]])),
             "max_wheel_unloading": num(s["max_wheel_unloading_dQ_over_Q"]),
             "carbody_rms_y": num(s["carbody_rms_acceleration_y_m_s2"]),

@@ -33,11 +33,7 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
         spectra = vehicle_spectra(ds)
     if ds.attrs.get("model") == "full":
         return full_run_summary(ds, spectra)
-    w = evaluation_slice(ds)
-    t = ds["time"].values[w]
-    fs = (t.size - 1) / (t[-1] - t[0])
-    cfg = json.loads(ds.attrs["config"])
-    dampers = damper_summaries(ds, w)
+    w, fs, cfg, dampers = _common(ds)
     comfort = {}
     why: list[str] = []
     for label in ("centre", "pivot1", "pivot2"):
@@ -129,6 +125,15 @@ def track_summary(ds: xr.Dataset, w: slice) -> dict:
     }
 
 
+def _common(ds: xr.Dataset):
+    """What both summaries start from: the evaluation window, its sampling rate [Hz], the
+    run's configuration and the per-damper figures (:func:`damper_summaries`)."""
+    w = evaluation_slice(ds)
+    t = ds["time"].values[w]
+    return (w, (t.size - 1) / (t[-1] - t[0]), json.loads(ds.attrs["config"]),
+            damper_summaries(ds, w))
+
+
 def _nan_safe(fn, *args, reasons: list | None = None, **kw):
     """Comfort figures the standards cannot give (a record shorter than their windows, a
     sampling rate below EN 12299's 4 × 100 Hz) are None (NaN in the summary); the reason is
@@ -179,11 +184,7 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
     part, seed 001 §3.2); safety (max |Y/Q| per wheel, max ΔQ/Q, max wheelset lateral force
     ΣY); the largest uncompensated lateral acceleration and wheelset lateral displacement.
     """
-    w = evaluation_slice(ds)
-    t = ds["time"].values[w]
-    fs = (t.size - 1) / (t[-1] - t[0])
-    cfg = json.loads(ds.attrs["config"])
-    dampers = damper_summaries(ds, w)
+    w, fs, cfg, dampers = _common(ds)
     comfort = {}
     why: list[str] = []
     for label in ("centre", "pivot1", "pivot2"):
