@@ -7,7 +7,8 @@ scenario (the vertical model is the cheaper model, so the ratio is below 1), and
 ``solve_ivp`` RK45 — the same Dormand–Prince 5(4) pair as our explicit path, with the same
 rtol, atol and step cap — on the same compiled right-hand side, started from the fast solution's
 state in mid-run, over a shorter window (per simulated second, so the ratio is fair as long as
-the window is statistically like the rest). Then 8 PSRDs with Shen–Hedrick–Elkins (TR-BDF2).
+the window is statistically like the rest). Then 8 PSRDs per creep law (issue 12): the IMEX
+integrator against the reference TR-BDF2 (rtol 1e-4) on the same scenario.
 Every case is run once before it is timed (compilation). Prints figures, asserts nothing.
 Besides the wall-clock figure each full-model line gives the real-time factor in CPU time of
 the process (``cpu``): on a shared machine other processes take the core away for part of the
@@ -18,6 +19,7 @@ Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/full_vehicle.py`` (``--quick``: 
 creep laws only).
 """
 
+import os
 import sys
 import time
 
@@ -44,14 +46,14 @@ def t_grid(sc, duration):
     return np.arange(int(np.floor(duration * fs)) + 1) / fs
 
 
-def full_rtf(sc):
+def full_rtf(sc, repeat=3):
     """System, time grid, states, solver counters, wall-clock and CPU-time real-time factors
-    (best of three runs)."""
+    (best of ``repeat`` runs)."""
     sysd = build_full_system(sc)
     t_out = t_grid(sc, sysd["duration"])
     integrate_full(sc, sysd, t_out[:51])  # compile
     wall = cpu = np.inf
-    for _ in range(3):
+    for _ in range(repeat):
         start, start_cpu = time.perf_counter(), time.process_time()
         Z, _, _, stats = integrate_full(sc, sysd, t_out)
         wall = min(wall, time.perf_counter() - start)
@@ -93,6 +95,8 @@ def scipy_rk45(sc, sysd, t_out, Z, window):
 
 
 def main():
+    if hasattr(os, "sched_setaffinity"):  # one core
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
     vert = vertical_rtf(scenario("vertical"))
     print(f"vertical model, linear dampers: real-time factor {vert:.3g}", flush=True)
     quick = "--quick" in sys.argv[1:]
@@ -107,13 +111,18 @@ def main():
             line += (f"; scipy RK45, same RHS, 0.2 s window: {ref:.3g} ({ref_steps:.0f} "
                      f"steps/s) -> {rtf / ref:.1f}x")
         print(line, flush=True)
-    if quick:
-        return
-    sc = scenario("full", "shen-hedrick-elkins", "psrd", 60.0)
-    sysd, t_out, Z, st, rtf, _ = full_rtf(sc)
-    print(f"full model, 8 PSRDs, shen-hedrick-elkins: {Z.shape[1]} states, real-time factor "
-          f"{rtf:.3g} ({st[0] / t_out[-1]:.0f} steps/s, {st[4]} Newton failures)", flush=True)
-
+    # 8 PSRDs (issue 12): the IMEX integrator (auto) against the reference TR-BDF2 (rtol 1e-4,
+    # what auto ran before), same scenario, per creep-law family
+    for law in (("kalker-linear", "fastsim") if quick else LAWS):
+        sc = scenario("full", law, "psrd", 150.0 if quick else 300.0)
+        sysd, t_out, Z, st, rtf, rtf_cpu = full_rtf(sc)
+        ref_sc = sc.model_copy(update={"length": 30.0, "solver": sc.solver.model_copy(
+            update={"method": "reference"})})
+        _, t_ref, _, st_ref, rtf_ref, rtf_ref_cpu = full_rtf(ref_sc, repeat=1)
+        print(f"full model, 8 PSRDs, {law}: imex RTF {rtf:.3g} (cpu {rtf_cpu:.3g}; "
+              f"{st[0] / t_out[-1]:.0f} steps/s); reference TR-BDF2 {rtf_ref:.3g} (cpu "
+              f"{rtf_ref_cpu:.3g}; {st_ref[0] / t_ref[-1]:.0f} steps/s) -> {rtf / rtf_ref:.1f}x "
+              f"(cpu {rtf_cpu / rtf_ref_cpu:.1f}x)", flush=True)
 
 if __name__ == "__main__":
     main()

@@ -226,7 +226,10 @@ def scenario_from_options(scenario: Path | None, **options):
     from railregen.config.scenario import load_scenario, scenario_from_dict
 
     data = load_scenario(scenario).model_dump() if scenario is not None else {}
+    method = options.pop("solver_method", None)
     data.update({k: v for k, v in options.items() if v is not None})
+    if method is not None:
+        data["solver"] = {**data.get("solver", {}), "method": method}
     return scenario_from_dict(data)
 
 
@@ -270,6 +273,9 @@ def run(
     ] = None,
     rail_inclination: Annotated[str | None, typer.Option(
         help="full model: rail inclination 1/40 (default), 1/20, 0 or a tangent")] = None,
+    solver: Annotated[str | None, typer.Option(
+        help="auto (default: the IMEX integrator with regenerative dampers, Dormand-Prince "
+             "without), imex, reference (adaptive TR-BDF2, the judge) or dopri5")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
 ) -> None:
     """Run the vehicle (vertical, or --model full) on a track; write summary.json, results.nc,
@@ -285,7 +291,7 @@ def run(
                                    curve=curve, creep_law=creep_law, friction=friction,
                                    speed_profile=speed_profile, wheel_profile=wheel_profile,
                                    rail_profile=rail_profile,
-                                   rail_inclination=rail_inclination)
+                                   rail_inclination=rail_inclination, solver_method=solver)
         if compare is not None:
             load_damper(compare)
         s = run_to_dir(sc, out, compare)
@@ -294,7 +300,8 @@ def run(
     prim = s["dampers"][0]
     typer.echo(f"carbody RMS {s['carbody_rms_acceleration_z_m_s2']:.3f} m/s2, primary damper "
                f"{prim['mean_input_power_W']:.2f} W in / {prim['mean_output_power_W']:.2f} W out,"
-               f" real-time factor {s['real_time_factor']:.2f}  -> {out}")
+               f" real-time factor {s['real_time_factor']:.2f} ({s['solver']['method']}; "
+               f"compile {s['compile_time_s']:.1f} s)  -> {out}")
     if s.get("model") == "full":
         tg = s["wear"].get("t_gamma", {}).get("mean_N", [float("nan")])
         typer.echo(f"full model: N_MV centre {s['comfort']['nmv']:.2f}, max |Y/Q| "

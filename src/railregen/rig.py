@@ -41,6 +41,14 @@ def rig_eval(t, z, args, dz, y):
     damper_eval(p, z, x, v, dz, y)
 
 
+@njit(cache=True)
+def integrate_rig(args, z0, t_out, rtol, atol, h_max, substeps, max_steps):
+    """TR-BDF2 (:func:`railregen.solver.integrators.integrate`) on :func:`rig_eval`: a
+    specialisation that names the right-hand side as a global, so numba caches it on disk."""
+    return integrate(rig_eval, args, z0, t_out, L.NY, L.POWER_FIRST, L.POWER_LAST, rtol, atol,
+                     h_max, substeps, max_steps)
+
+
 def read_displacement_csv(path) -> tuple[np.ndarray, np.ndarray]:
     """Read ``time_s`` and ``displacement_m`` (or ``displacement_mm``) columns from a CSV file."""
     import csv
@@ -135,9 +143,8 @@ def simulate_rig(cfg: RigConfig) -> xr.Dataset:
     args = (p, exc)
     start = _time.perf_counter()
     if cfg.solver.method == "fast":
-        Z, Y, E, stats = integrate(rig_eval, args, z0, t_out, L.NY, L.POWER_FIRST, L.POWER_LAST,
-                                   cfg.solver.rtol, atol, cfg.solver.max_step,
-                                   cfg.solver.substeps, 2_000_000)
+        Z, Y, E, stats = integrate_rig(args, z0, t_out, cfg.solver.rtol, atol,
+                                       cfg.solver.max_step, cfg.solver.substeps, 2_000_000)
         if stats[5]:
             raise RuntimeError(f"fast integrator gave up after {stats[0]} steps")
     else:

@@ -88,8 +88,9 @@ def test_energy_balance_closes_with_the_track_layer(preset, primary, length, met
     sc = scenario_from_dict({
         "primary_damper": primary, "length": length, "run_in": 40, "track_model": preset,
         "seed": 4, "solver": {"method": method}})
-    # "auto": the explicit method for conventional dampers on the presets' track layer
-    expect = "dopri5" if method == "auto" and primary == "linear" else "tr-bdf2"
+    # "auto": the explicit method for conventional dampers on the presets' track layer, the
+    # IMEX integrator with regenerative ones
+    expect = {"linear": "dopri5", "psrd": "imex"}[primary] if method == "auto" else "tr-bdf2"
     assert solver_method(sc, build_system(sc)) == expect
     s = run_summary(simulate(sc))
     assert abs(s["energy_balance_error"]) < 0.01

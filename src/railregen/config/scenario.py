@@ -41,14 +41,28 @@ MAX_PROFILE_SPEED_KMH = 500.0
 
 
 class RunSolver(_Model):
-    """Integrator settings. ``method``: ``"auto"`` takes the explicit Dormand–Prince 5(4)
-    (:mod:`railregen.solver.explicit`) when every damper is conventional (the model is not stiff)
-    and the implicit TR-BDF2 (:mod:`railregen.solver.integrators`) when any damper is
-    regenerative; ``"tr-bdf2"`` or ``"dopri5"`` force one."""
+    """Integrator settings. ``method``:
 
-    method: Literal["auto", "tr-bdf2", "dopri5"] = "auto"
+    * ``"auto"`` (default): with any regenerative damper the partitioned IMEX integrator
+      (:mod:`railregen.solver.imex`, fixed ``step``), where a damper needs the reference
+      formulation (compressible chambers, the compliant line, a massless shaft) TR-BDF2;
+      conventional dampers only: the explicit Dormand–Prince 5(4)
+      (:mod:`railregen.solver.explicit`);
+    * ``"imex"``: force the IMEX integrator (an input error where it cannot run);
+    * ``"reference"`` or ``"tr-bdf2"``: the adaptive implicit TR-BDF2
+      (:mod:`railregen.solver.integrators`) at ``rtol``, the judge in the tests;
+    * ``"dopri5"``: force the explicit method.
+
+    ``step`` is the IMEX step (default: 0.4 ms on the rigid track, shorter with a stiff track
+    layer; shortened to divide the output interval ``1/sample_rate``); ``stick_band_factor``
+    the κ of the rectifier's stick band (docs/model.md).
+    """
+
+    method: Literal["auto", "imex", "reference", "tr-bdf2", "dopri5"] = "auto"
     rtol: Annotated[float, _q("1", gt=1e-10, le=1e-2)] = 1e-4
     max_step: Annotated[float, _q("s", gt=1e-6, le=0.1)] = 2e-3
+    step: Annotated[float | None, _q("s", gt=1e-6, le=2e-3)] = None
+    stick_band_factor: Annotated[float, _q("1", ge=1.0, le=16.0)] = 4.0
     sample_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 500.0
     excitation_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 2000.0
 

@@ -7,6 +7,7 @@ side of the rig and of the vehicle model; the same functions are callable from P
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -128,7 +129,7 @@ def check_valve_inverse(flow, flow_coefficient, cracking_pressure, p_transition)
     half_q = u * u * u / 27.0 + 0.5 * u * a2  # = −q/2 > 0
     # (q/2)² + (p/3)³ with the u⁶/729 terms cancelled analytically
     disc = u * u * a2 * (u * u / 27.0 + 0.25 * a2)
-    big = (half_q + math.sqrt(disc)) ** (1.0 / 3.0)
+    big = np.cbrt(half_q + math.sqrt(disc))
     return cracking_pressure + u / 3.0 + big + u * u / (9.0 * big)
 
 

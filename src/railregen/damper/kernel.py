@@ -8,8 +8,11 @@ from railregen.damper import layout as L
 from railregen.damper.conventional import conventional_eval, conventional_stored_energy
 from railregen.damper.regenerative import (
     accumulator_state,
+    line_is_quasi_steady,
+    node_storage,
     regenerative_eval,
     regenerative_stored_energy,
+    solve_line_node,
     state_shift,
 )
 
@@ -29,6 +32,56 @@ def damper_stored_energy(p, z, x):
     if int(p[L.KIND]) == L.REGENERATIVE:
         return regenerative_stored_energy(p, z, x)
     return conventional_stored_energy(p, z, x)
+
+
+@njit(cache=True)
+def damper_node_solve(p, base, coef, guess, v, omega):
+    """Implicit stage equation of a damper's stiff state in its conserved form (solver.imex):
+    ``W(s) = base + coef·Q(s)``; returns ``(s, iterations, converged)``.
+
+    Only regenerative dampers have one, the line node
+    (:func:`railregen.damper.regenerative.solve_line_node`).
+    """
+    return solve_line_node(p, base, coef, guess, v, omega)
+
+
+@njit(cache=True)
+def damper_node_storage(p, s):
+    """The conserved quantity ``W(s)`` of a damper's stiff state and ``dW/ds`` (solver.imex):
+    the oil stored in a regenerative damper's line node
+    (:func:`railregen.damper.regenerative.node_storage`)."""
+    w, dw, _, _ = node_storage(p, s)
+    return w, dw
+
+
+def imex_unsupported(p: np.ndarray) -> str | None:
+    """Why the partitioned IMEX formulation cannot take this damper, or None if it can.
+
+    It needs incompressible chambers, the quasi-steady line node (or no accumulator), and a
+    shaft inertia and generator inductance (states ``ω``, ``I``); the reference solver keeps
+    the rest.
+    """
+    if int(p[L.KIND]) != L.REGENERATIVE:
+        return None
+    if p[L.COMPRESSIBLE] > 0.5:
+        return "compressible chambers"
+    if int(p[L.ACC_KIND]) != L.ACC_NONE and not line_is_quasi_steady(p):
+        return "the compliant high-pressure line"
+    if p[L.INERTIA] <= 0.0:
+        return "a massless shaft (shaft_inertia = 0)"
+    if p[L.INDUCTANCE] <= 0.0:
+        return "an algebraic current (inductance = 0)"
+    return None
+
+
+def node_slots(p: np.ndarray) -> tuple[int, int] | None:
+    """Local indices of the line node and of the shaft speed in the damper's states, or None
+    for a damper without a stiff state (conventional)."""
+    if int(p[L.KIND]) != L.REGENERATIVE:
+        return None
+    sh = state_shift(p)
+    node = L.S_V_ACC - sh if sh else L.S_P_LINE
+    return node, L.S_OMEGA - sh
 
 
 def n_states(p: np.ndarray) -> int:

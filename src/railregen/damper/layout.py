@@ -75,7 +75,11 @@ R_LOAD = 49        # R_B / R_ex [Ω]
 # the quasi-steady line node when an accumulator is present, LINE_COMPLIANT keeps the line
 # pressure as a state behind the accumulator port
 LINE_MODEL = 50
-NP = 51
+# partitioned (IMEX) formulation, set by the vehicle models for ``solver.method = "imex"``
+# (railregen.solver.imex); 0 for every other solver. The stick band of the rectifier's force jump
+# at a velocity reversal is |v| < STICK_BAND·ΔF (regenerative.stick_band_half_width)
+STICK_BAND = 51    # h·g_dd/κ [m/(s·N)]: step × the damper's mobility / κ
+NP = 52
 
 # line formulations (p[LINE_MODEL])
 LINE_AUTO = 0
@@ -121,7 +125,9 @@ OUTPUTS = (
     ("loss_generator_copper", "W", "copper loss I^2*R_in"),
     ("loss_generator_conversion", "W", "(K_T-K_E)*I*omega, zero for an ideal PM machine"),
     ("loss_conventional", "W", "dissipation of a conventional (viscous) damper"),
-    ("compressibility_residual", "W", "non-conservative part of the linear bulk-modulus law"),
+    ("compressibility_residual", "W", "non-conservative part of the chamber compliance: the linear "
+     "bulk-modulus law (compressible chambers) or the stick band that stands for it at velocity "
+     "reversals (solver imex)"),
     ("power_out", "W", "electrical output power I^2*R_load"),
 )
 NY = len(OUTPUTS)

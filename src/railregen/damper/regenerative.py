@@ -239,6 +239,250 @@ def chamber_volumes(p, x):
 
 
 @njit(cache=True)
+def incompressible_bridge(p, v, p_line):
+    """Chamber outflows and bridge-port pressures of incompressible chambers.
+
+    Chamber A delivers ``q_A = −A_A·v`` and chamber B ``q_B = A_B·v`` (compression, ``v < 0``,
+    pushes oil out of A); each port pressure is the root of its flow balance
+    (:func:`solve_port_pressure`). Returns ``(q_A, q_B, p_port_A, p_port_B)``.
+    """
+    c = p[L.CV_COEFF]
+    crack = p[L.CV_CRACK]
+    ptr = p[L.CV_PTRANS]
+    leak = p[L.CV_LEAK]
+    r_pipe = p[L.R_PIPE]
+    qa = -p[L.A_CAP] * v
+    qb = p[L.A_ROD] * v
+    port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+    port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+    return qa, qb, port_a, port_b
+
+
+@njit(cache=True)
+def hydraulic_force(p, v, p_line):
+    """Chamber-pressure force ``p_B·A_B − p_A·A_A`` of incompressible chambers [N] (no seal).
+
+    Seed 001 eq. F_D without the friction term: the chamber pressures are the port pressures
+    plus the line drops ``R_pipe·q`` (:func:`incompressible_bridge`).
+    """
+    r_pipe = p[L.R_PIPE]
+    qa, qb, port_a, port_b = incompressible_bridge(p, v, p_line)
+    return (port_b + r_pipe * qb) * p[L.A_ROD] - (port_a + r_pipe * qa) * p[L.A_CAP]
+
+
+@njit(cache=True)
+def stick_band_half_width(p, p_line):
+    """Half-width ``v_b`` [m/s] of the stick band of the partitioned (IMEX) formulation.
+
+    At a velocity reversal the rectifier's force jumps by
+    ``ΔF = (A_A + A_B)·(p_line + 2·P_crack)`` (the delivering chamber changes from A to B)
+    across a width of a few µm/s set by the closed valves' leakage: a dashpot of ~1e8 N·s/m that
+    no explicit step resolves. Within ``|v| < v_b = ΔF·h·g_dd/κ`` (``h`` the step, ``g_dd`` the
+    damper's mobility ``G·M⁻¹·Gᵀ``, ``κ`` the band factor, all in ``p[STICK_BAND] = h·g_dd/κ``)
+    the force is interpolated between the two slip forces (:func:`stick_band_force`): a slope
+    ``ΔF/(2·v_b) = κ/(2·h·g_dd)`` that the explicit mechanics take stably, converging to the
+    switch as ``h → 0``. It is the numerical counterpart of what smooths the switch physically,
+    the chambers' compressibility (≈ 6 µm of stroke per bar). 0 without a jump (suction).
+    """
+    jump = (p[L.A_CAP] + p[L.A_ROD]) * (p_line + 2.0 * p[L.CV_CRACK])
+    if jump <= 0.0:
+        return 0.0
+    return p[L.STICK_BAND] * jump
+
+
+@njit(cache=True)
+def stick_band_force(p, v, vb, p_line):
+    """Hydraulic force inside the stick band ``|v| < v_b`` [N]: linear between the slip forces
+    :func:`hydraulic_force` at ``−v_b`` and ``+v_b`` (:func:`stick_band_half_width`)."""
+    f_minus = hydraulic_force(p, -vb, p_line)
+    f_plus = hydraulic_force(p, vb, p_line)
+    return f_minus + (v + vb) / (2.0 * vb) * (f_plus - f_minus)
+
+
+@njit(cache=True)
+def node_storage(p, s):
+    """Oil stored in the high-pressure node ``W`` [m³], ``dW/ds``, ``p_line`` [Pa], ``dp_line/ds``.
+
+    The node is the accumulator and the line: ``W = V + C_line·p_line`` with the accumulator's
+    oil volume ``s = V`` and ``p_line = P_acc(V)`` (quasi-steady line node), or ``W = C_line·s``
+    with ``s = p_line`` without accumulator. ``dW/dt = Q_bridge − Q_motor`` is the node's volume
+    balance (:func:`line_node_flow`), the form in which the IMEX integrator takes its implicit
+    stages: ``W`` increases with ``s`` and the net flow decreases with ``p_line``, so each stage
+    equation has one root. (In terms of ``V`` it need not: ``dV/dt = Q/(1 + C_line·dP/dV)``
+    grows with ``V`` where the accumulator leaves its empty stop while filling.)
+    """
+    c_line = p[L.V_LINE] / p[L.BULK_LINE]
+    if line_is_quasi_steady(p):
+        p_line, _ = accumulator_state(p, s)
+        k = accumulator_stiffness(p, s)
+        return s + c_line * p_line, 1.0 + c_line * k, p_line, k
+    return c_line * s, c_line, s, 1.0
+
+
+@njit(cache=True)
+def line_node_flow(p, s, v, omega):
+    """Net flow into the high-pressure node ``Q_bridge − Q_motor`` [m³/s] at node state ``s``,
+    with ``p_line`` [Pa] and the Newton slope ``∂Q/∂p_line``.
+
+    ``Q_bridge`` is the flow the rectifier delivers at the piston rate ``v`` (incompressible
+    chambers), ``Q_motor`` the motor's flow with leakage at shaft speed ``omega`` (seed 002 eqs
+    3–4, 6): the same expressions as :func:`regenerative_eval`. The slope is exact in the motor
+    leakage, with the bridge's ``∂Q/∂p_line`` taken as the two closed valves' leakage
+    ``−2·g_leak`` (the solve is safeguarded, so the approximation costs iterations only where
+    the bridge is not open).
+    """
+    _, _, p_line, _ = node_storage(p, s)
+    c = p[L.CV_COEFF]
+    crack = p[L.CV_CRACK]
+    ptr = p[L.CV_PTRANS]
+    leak = p[L.CV_LEAK]
+    _, _, port_a, port_b = incompressible_bridge(p, v, p_line)
+    q_delivered = (check_valve_flow(port_a - p_line, c, crack, ptr, leak)
+                   + check_valve_flow(port_b - p_line, c, crack, ptr, leak))
+    q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
+    q_motor = q_ideal + motor_leakage_flow(q_ideal, p_line, p[L.ETA_VOL], p[L.P_LEAK_SCALE])
+    th = math.tanh(p_line / p[L.P_LEAK_SCALE])
+    dq_dp = -2.0 * leak - (1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal) * (1.0 - th * th) / \
+        p[L.P_LEAK_SCALE]
+    return q_delivered - q_motor, p_line, dq_dp
+
+
+# node-solve tolerance: the line pressure to this many pascals (1e-5 of a 1 MPa line)
+NODE_TOL_PA = 10.0
+# iterations of a node solve (Newton/secant with bisection: 60 halve any bracket to rounding)
+NODE_MAXIT = 100
+
+
+@njit(cache=True)
+def _bridge_is_open(p, v, p_line):
+    """Whether both ports conduct through one clearly open valve at ``(v, p_line)``: then the
+    delivered flow is the displacement flow less the closed valves' leakage
+    (:func:`solve_port_pressure`'s closed-form branch)."""
+    q_small = min(p[L.A_CAP], p[L.A_ROD]) * abs(v)
+    return p_line >= 0.0 and q_small > OPEN_FLOW_FACTOR * p[L.CV_LEAK] * (
+        p_line + 2.0 * (p[L.CV_CRACK] + p[L.CV_PTRANS]))
+
+
+@njit(cache=True)
+def _safeguarded_newton(lo, hi, s, s_new):
+    """The Newton iterate, or bisection / an outward step where it leaves the bracket."""
+    if lo < s_new < hi:
+        return s_new
+    if lo > -math.inf and hi < math.inf:
+        return 0.5 * (lo + hi)
+    step = max(2.0 * abs(s_new - s), 1e-12 * (1.0 + abs(s)))
+    return s + step if s_new > s else s - step
+
+
+@njit(cache=True)
+def solve_line_node(p, base, coef, guess, v, omega):
+    """Implicit stage equation of the line node in volume form, ``W(s) = base + coef·Q(s)``.
+
+    ``W`` is the node's stored oil and ``Q`` its net inflow (:func:`node_storage`,
+    :func:`line_node_flow`): the stage of the diagonally implicit part of the IMEX method
+    (solver.imex) for the node's volume balance. ``r(s) = W(s) − base − coef·Q(s)`` is
+    increasing in ``s``, so the root is unique. Newton steps (the slope from the motor leakage,
+    the bridge leakage and the accumulator stiffness first, then secants, which follow the
+    accumulator's stiffening on its stop), safeguarded by bisection once the root is
+    bracketed; converged when a step moves the line pressure by less than
+    :data:`NODE_TOL_PA`, after which the step's end is returned without a further evaluation
+    (the stage's right-hand side evaluates it).
+
+    Where both bridge ports conduct through one open valve (:func:`_bridge_is_open`, the usual
+    case), the delivered flow is the displacement flow less the closed valves' leakage, in
+    closed form (no port solve), so the iterations only evaluate the accumulator and the
+    motor: ``Q = A·|v| − g_leak·(2·p_line + 2·P_crack) − Q_motor`` (tank valve of the delivering
+    port, line valve of the sucking one, their valve drops taken at cracking: ~1 % of the
+    leakage, ~1e-6 of the flow; the stage's right-hand side then evaluates the bridge exactly).
+    The root is checked to lie in that regime, else the full solve runs with the whole bridge
+    at every iterate. Returns ``(s, iterations, converged)``.
+    """
+    _, _, p0, _ = node_storage(p, guess)
+    leak = p[L.CV_LEAK]
+    q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
+    eps = (1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal)
+    ps = p[L.P_LEAK_SCALE]
+    fast = _bridge_is_open(p, v, p0)
+    q_disp = (p[L.A_ROD] if v > 0.0 else p[L.A_CAP]) * abs(v) - 2.0 * leak * p[L.CV_CRACK]
+    s = guess
+    lo = -math.inf
+    hi = math.inf
+    s_prev = math.nan
+    r_prev = math.nan
+    n_iter = 0
+    converged = False
+    for _ in range(NODE_MAXIT):
+        n_iter += 1
+        w, dw, pl, k = node_storage(p, s)
+        if fast:
+            u = pl / ps
+            th = 1.0 if u > 20.0 else math.tanh(u)
+            q = q_disp - 2.0 * leak * pl - q_ideal - eps * th
+            dq = -2.0 * leak - eps * (1.0 - th * th) / ps
+        else:
+            q, pl, dq = line_node_flow(p, s, v, omega)
+        r = w - base - coef * q
+        if r > 0.0:
+            hi = s
+        elif r < 0.0:
+            lo = s
+        else:
+            converged = True
+            break
+        slope = dw - coef * dq * k
+        if s_prev == s_prev and s != s_prev and (r - r_prev) / (s - s_prev) > 0.0:
+            slope = (r - r_prev) / (s - s_prev)
+        s_new = _safeguarded_newton(lo, hi, s, s - r / slope)
+        move = abs(s_new - s) * k
+        s_prev = s
+        r_prev = r
+        s = s_new
+        if move < NODE_TOL_PA or abs(s - s_prev) <= 1e-15 * abs(s):
+            converged = True
+            break
+    if fast:
+        _, _, pl, _ = node_storage(p, s)
+        if not _bridge_is_open(p, v, pl):
+            # the root left the open-bridge regime: solve again with the whole bridge
+            s_full, n_full, ok = _solve_line_node_full(p, base, coef, guess, v, omega)
+            return s_full, n_iter + n_full, ok
+    return s, n_iter, converged
+
+
+@njit(cache=True)
+def _solve_line_node_full(p, base, coef, guess, v, omega):
+    """:func:`solve_line_node` with the whole bridge evaluated at every iterate (any regime)."""
+    s = guess
+    lo = -math.inf
+    hi = math.inf
+    s_prev = math.nan
+    r_prev = math.nan
+    n_iter = 0
+    for _ in range(NODE_MAXIT):
+        n_iter += 1
+        w, dw, _, k = node_storage(p, s)
+        q, _, dq = line_node_flow(p, s, v, omega)
+        r = w - base - coef * q
+        if r > 0.0:
+            hi = s
+        elif r < 0.0:
+            lo = s
+        else:
+            return s, n_iter, True
+        slope = dw - coef * dq * k
+        if s_prev == s_prev and s != s_prev and (r - r_prev) / (s - s_prev) > 0.0:
+            slope = (r - r_prev) / (s - s_prev)
+        s_new = _safeguarded_newton(lo, hi, s, s - r / slope)
+        move = abs(s_new - s) * k
+        s_prev = s
+        r_prev = r
+        s = s_new
+        if move < NODE_TOL_PA or abs(s - s_prev) <= 1e-15 * abs(s):
+            return s, n_iter, True
+    return s, n_iter, False
+
+
+@njit(cache=True)
 def regenerative_eval(p, z, x, v, dz, y):
     """Right-hand side and outputs of the regenerative damper.
 
@@ -314,13 +558,10 @@ def regenerative_eval(p, z, x, v, dz, y):
         # linear bulk-modulus law with varying volume is not exactly conservative
         y[L.Y_COMPRESSIBILITY_RESIDUAL] = -0.5 * (pa * pa * a_a * v - pb * pb * a_b * v) / beta
     else:
-        qa = -a_a * v  # outflow of chamber A (compression, v < 0, pushes oil out)
-        qb = a_b * v
-        port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
-        port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+        # incompressible chambers carry no pressure states
+        qa, qb, port_a, port_b = incompressible_bridge(p, v, p_line)
         pa = port_a + r_pipe * qa
         pb = port_b + r_pipe * qb
-        # incompressible chambers carry no pressure states
     q1 = check_valve_flow(port_a - p_line, c, crack, ptr, leak)  # A -> line
     q2 = check_valve_flow(-port_a, c, crack, ptr, leak)  # tank -> A
     q3 = check_valve_flow(port_b - p_line, c, crack, ptr, leak)  # B -> line
@@ -376,6 +617,15 @@ def regenerative_eval(p, z, x, v, dz, y):
     # --- force and power accounting -------------------------------------------------------------
     f_seal = p[L.F_SEAL] * math.tanh(v / p[L.V_SEAL])
     force = pb * a_b - pa * a_a + f_seal
+    if p[L.STICK_BAND] > 0.0:
+        # partitioned (IMEX) formulation: the force jump at the velocity reversal becomes the
+        # stick band (stick_band_force); the band's power F_band·v − F·v is booked with the
+        # chamber compliance it stands for, so that the damper's energy balance stays exact
+        vb = stick_band_half_width(p, p_line)
+        if abs(v) < vb:
+            f_band = stick_band_force(p, v, vb, p_line) + f_seal
+            y[L.Y_COMPRESSIBILITY_RESIDUAL] = (f_band - force) * v
+            force = f_band
     y[L.Y_FORCE] = force
     y[L.Y_P_CAP] = pa
     y[L.Y_P_ROD] = pb

@@ -95,7 +95,7 @@ def colouring_arrays(pattern: np.ndarray, colour: np.ndarray | None = None):
     return col_ptr, cols, row_ptr, rows
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def coloured_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats, colouring):
     """Forward-difference ``∂f/∂z`` with one right-hand-side call per colour.
 

@@ -55,7 +55,7 @@ P = np.array([
 ])
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def integrate_explicit(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol,
                        h_max, max_steps):
     """Integrate ``dz/dt = f(t, z)`` with adaptive DOPRI5 and sample states and outputs on

@@ -88,7 +88,7 @@ def _lagrange3(ta, tb, tc, x):
             (x - ta) * (x - tb) / ((tc - ta) * (tc - tb)))
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def _jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     """Dense forward-difference Jacobian (``f0 = f(t, z)``)."""
     n = z.shape[0]
@@ -280,7 +280,7 @@ def _solve(fac, r):
     return x
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def _refresh_blocks(sys_eval, t, z, args, f0, hd, atol, fac, mat, stats, ytmp):
     """Refresh the blocks' own Jacobians ``D_k`` in ``mat`` and ``fac`` at the iterate ``z``.
 
@@ -329,7 +329,7 @@ def _refresh_blocks(sys_eval, t, z, args, f0, hd, atol, fac, mat, stats, ytmp):
                 wmat[k, a, j] = acc
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def _newton(sys_eval, t, zbase, hd, args, fac, mat, atol, rtol, zguess, fout, yout,
             stats):
     """Solve ``z = zbase + hd·f(t, z)`` by simplified Newton; returns (ok, z, iterations).
@@ -415,7 +415,7 @@ def _newton(sys_eval, t, zbase, hd, args, fac, mat, atol, rtol, zguess, fout, yo
     return False, z, NEWTON_MAXIT
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol, h_max,
               substeps, max_steps):
     """:func:`integrate_jac` with the dense finite-difference Jacobian of the whole system."""
@@ -423,7 +423,7 @@ def integrate(sys_eval, args, z0, t_out, ny, power_first, power_last, rtol, atol
                          atol, h_max, substeps, max_steps)
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def integrate_jac(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_last, rtol, atol,
                   h_max, substeps, max_steps):
     """:func:`integrate_blocks` with a dense iteration matrix (no block structure)."""
@@ -432,7 +432,7 @@ def integrate_jac(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_last
                             np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def integrate_blocks(sys_eval, jac_fn, args, z0, t_out, ny, power_first, power_last, rtol, atol,
                      h_max, substeps, max_steps, n_head, block_off, block_size):
     """Integrate ``dz/dt = f(t, z)`` and sample states and outputs on ``t_out``.

@@ -50,7 +50,11 @@ from railregen.config.full_vehicle import FullVehicleConfig
 from railregen.damper import layout as L
 from railregen.damper.kernel import damper_eval
 from railregen.solver.colouring import coloured_jacobian
+from railregen.solver.explicit import integrate_explicit
+from railregen.solver.imex import integrate_imex
+from railregen.solver.integrators import integrate_blocks
 from railregen.vehicle.vertical import rail_input, sparse_rows
+from railregen.vehicle.wheel_rail import wheelset_contact
 
 GRAVITY = 9.81
 BODIES = ("carbody", "bogie1", "bogie2", "wheelset1", "wheelset2", "wheelset3", "wheelset4")
@@ -488,7 +492,7 @@ def bump_stop_force(deflection, clearance, stiffness):
     return 0.0
 
 
-@njit
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def full_rhs(t, z, args, dz, y, contact_fn):
     """Right-hand side and outputs of the 3-D vehicle (module equations).
 
@@ -619,7 +623,7 @@ N_ARGS = 36
 colouring (:func:`coloured_full_jacobian`), is ignored by :func:`full_rhs`."""
 
 
-@njit  # not cached: takes a function argument (see solver.integrators)
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def coloured_full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     """Forward-difference Jacobian with one right-hand-side call per colour (signature of
     :func:`full_jacobian`): ``args[N_ARGS]`` holds the colouring of the probed sparsity pattern
@@ -628,7 +632,7 @@ def coloured_full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     coloured_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats, args[N_ARGS])
 
 
-@njit  # not cached: takes a function argument (see solver.integrators)
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     """Forward-difference Jacobian ``∂f/∂z`` of the 3-D model (signature of
     :func:`railregen.vehicle.vertical.vertical_jacobian`).
@@ -656,3 +660,57 @@ def full_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     for i in range(nq):
         jac[i, nq + i] = 1.0
     stats[3] += 1
+
+
+@njit(cache=True)
+def full_damper_motion(t, z, args, x, v):
+    """Extension ``x`` [m] and rate ``v`` [m/s] of every damper, track-frame motion included
+    (as :func:`full_rhs`): the kinematics of the IMEX integrator's implicit stages."""
+    (mass, s_ptr, s_idx, s_val, el, d_ptr, d_idx, d_val, dP, doff, dnz, b_ptr, b_idx, b_val,
+     bump, body_mass, body_iz, body_idx, ws, z_static, gyro, cargs, exc_r, exc_rd, exc_dt,
+     ramp, q_track, q_rate, station, track_dt, lon, pitch, nco, wq, st, lv) = args[:N_ARGS]
+    nq = mass.shape[0]
+    qg = wq[0]
+    qgd = wq[1]
+    _track_at(t, track_dt, q_track, q_rate, station, qg, qgd, st)
+    for d in range(d_ptr.shape[0] - 1):
+        xd = 0.0
+        vd = 0.0
+        for k in range(d_ptr[d], d_ptr[d + 1]):
+            xd += d_val[k] * (z[d_idx[k]] + qg[d_idx[k]])
+            vd += d_val[k] * (z[nq + d_idx[k]] + qgd[d_idx[k]])
+        x[d] = xd
+        v[d] = vd
+
+
+@njit(cache=True)
+def full_eval(t, z, args, dz, y):
+    """:func:`full_rhs` with the wheel–rail element of :mod:`railregen.vehicle.wheel_rail` (its
+    creep law chosen by its arguments), named as a global so that numba caches it and the
+    integrators below on disk."""
+    full_rhs(t, z, args, dz, y, wheelset_contact)
+
+
+@njit(cache=True)
+def integrate_full_dopri5(args, z0, t_out, ny, power_last, rtol, atol, h_max, max_steps):
+    """:func:`railregen.solver.explicit.integrate_explicit` on :func:`full_eval`."""
+    return integrate_explicit(full_eval, args, z0, t_out, ny, 0, power_last, rtol, atol, h_max,
+                              max_steps)
+
+
+@njit(cache=True)
+def integrate_full_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_max, max_steps,
+                           n_head, block_off, block_size):
+    """:func:`railregen.solver.integrators.integrate_blocks` on :func:`full_eval` with the
+    coloured Jacobian (``args[N_ARGS]``)."""
+    return integrate_blocks(full_eval, coloured_full_jacobian, args, z0, t_out, ny, 0,
+                            power_last, rtol, atol, h_max, 0, max_steps, n_head, block_off,
+                            block_size)
+
+
+@njit(cache=True)
+def integrate_full_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
+                        imp_damper, dP, max_node_failures):
+    """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval`."""
+    return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
+                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures)

@@ -13,7 +13,6 @@ For the linearised / stability analysis at a speed, on straight track without ir
 
 from __future__ import annotations
 
-import time as _time
 from collections.abc import Callable
 
 import numpy as np
@@ -28,6 +27,7 @@ from railregen.damper.kernel import initial_state, n_states, state_scales
 from railregen.errors import RailregenInputError
 from railregen.solver.colouring import colouring_arrays, greedy_colouring, sparsity_pattern
 from railregen.track.geometry import uncompensated_lateral_acceleration
+from railregen.vehicle import solve
 from railregen.vehicle.full import (
     BODIES,
     DOF_NAMES,
@@ -38,7 +38,12 @@ from railregen.vehicle.full import (
     NDOF,
     build_full_geometry,
     coloured_full_jacobian,
+    full_damper_motion,
+    full_eval,
     full_jacobian,
+    integrate_full_dopri5,
+    integrate_full_imex,
+    integrate_full_tr_bdf2,
     kernel_args,
     longitudinal_force,
     make_full_eval,
@@ -47,8 +52,9 @@ from railregen.vehicle.full import (
     track_tables,
     traction_torques,
 )
-from railregen.vehicle.run import (
+from railregen.vehicle.shared import (
     damper_variables,
+    measured_irregularity,
     profile_attrs,
     profile_channels,
     profile_time,
@@ -98,7 +104,6 @@ def _excitation(sc: Scenario, geom, rate: float, profile):
     """
     from railregen.track.excitation import wheel_excitation
     from railregen.track.irregularity import synthesise_irregularity
-    from railregen.vehicle.run import measured_irregularity, profile_time
 
     span = float(geom.wheelset_offsets.max() - geom.wheelset_offsets.min())
     total = sc.run_in + sc.length
@@ -224,7 +229,10 @@ def build_full_system(sc: Scenario, contact=None, contact_constant: float | None
     args = kernel_args(geom, v, dP, off, nz, contact_args, n_out, z_static, r, rd, dt, ramp,
                        q_track, q_rate, station, TRACK_TABLE_DT, speed, lon, r0)
     lay = output_layout(len(configs), n_out)
-    sysd = {"eval": make_full_eval(contact_fn), "args": args, "z0": z0, "n_head": n_head,
+    sysd = {"eval": full_eval if own_contact else make_full_eval(contact_fn), "args": args,
+            "z0": z0, "n_head": n_head, "mass": geom.mass, "damper_G": geom.damper_G,
+            "damper_names": geom.damper_names, "args_damper_slot": ARGS_DAMPER_SLOT,
+            "own_contact": own_contact,
             "ny": lay["_total"][1], "dof_names": DOF_NAMES, "speed": speed,
             "jacobian": full_jacobian, "geometry": geom, "vehicle": v, "configs": configs,
             "damper_params": dP, "damper_offsets": off, "damper_sizes": nz,
@@ -352,29 +360,55 @@ def static_equilibrium(sysd: dict, tol: float = 1e-9, max_iter: int = 20) -> np.
 
 
 def solver_method(sc: Scenario, sysd: dict) -> str:
-    """``"dopri5"`` for conventional dampers, ``"tr-bdf2"`` with a regenerative one (as
-    :func:`railregen.vehicle.run.solver_method`), or the scenario's choice."""
-    if sc.solver.method != "auto":
-        return sc.solver.method
-    kinds = {int(p[L.KIND]) for p in sysd["damper_params"]}
-    return "tr-bdf2" if L.REGENERATIVE in kinds else "dopri5"
+    """``"imex"`` with a regenerative damper, ``"dopri5"`` with conventional ones, or the
+    scenario's choice (:func:`railregen.vehicle.solve.choose_method`)."""
+    return solve.choose_method(sc, sysd)
+
+
+INTEGRATORS = solve.ModelIntegrators(dopri5=integrate_full_dopri5,
+                                     tr_bdf2=integrate_full_tr_bdf2, imex=integrate_full_imex)
+"""The 3-D model's compiled integrators with its own wheel–rail element (cached on disk)."""
+
+ARGS_DAMPER_SLOT = 8
+"""Position of the damper parameters in :func:`railregen.vehicle.full.kernel_args`."""
+
+
+def model_integrators(sysd: dict) -> solve.ModelIntegrators:
+    """:data:`INTEGRATORS`, or for a wheel–rail element of the caller's (``contact`` of
+    :func:`build_full_system`) the generic integrators on its right-hand side (compiled
+    once per process: numba cannot cache a function passed in from outside)."""
+    if sysd["own_contact"]:
+        return INTEGRATORS
+    from railregen.solver.explicit import integrate_explicit
+    from railregen.solver.imex import integrate_imex
+    from railregen.solver.integrators import integrate_blocks
+
+    rhs, jac = sysd["eval"], sysd["jacobian"]
+
+    def dopri5(args, z0, t, ny, last, rtol, atol, h_max, max_steps):
+        return integrate_explicit(rhs, args, z0, t, ny, 0, last, rtol, atol, h_max, max_steps)
+
+    def tr_bdf2(args, z0, t, ny, last, rtol, atol, h_max, max_steps, n_head, off, size):
+        return integrate_blocks(rhs, jac, args, z0, t, ny, 0, last, rtol, atol, h_max, 0,
+                                max_steps, n_head, off, size)
+
+    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails):
+        return integrate_imex(rhs, full_damper_motion, args, z0, t, ny, 0, last, n_sub, node,
+                              omega, which, dP, fails)
+
+    return solve.ModelIntegrators(dopri5=dopri5, tr_bdf2=tr_bdf2, imex=imex)
 
 
 def integrate_full(sc: Scenario, sysd: dict, t_out: np.ndarray, z0: np.ndarray | None = None,
-                   progress: Callable[[float, float], None] | None = None):
-    """Integrate the 3-D model over ``t_out`` (:func:`railregen.vehicle.run.
-    integrate_in_chunks`; explicit step at most :data:`EXPLICIT_MAX_STEP`).
-
-    Returns ``Z, Y, E, stats`` (states, outputs, integrated damper powers, solver counters).
-    """
-    from railregen.vehicle.run import integrate_in_chunks
-
-    return integrate_in_chunks(
-        sc, sysd, t_out, method=solver_method(sc, sysd), rhs=sysd["eval"],
-        jacobian=sysd["jacobian"], ny=sysd["ny"],
-        last_power=len(sysd["configs"]) * N_POW - 1,
+                   progress: Callable[[float, float], None] | None = None,
+                   status: Callable[[str], None] | None = None) -> solve.Integration:
+    """Integrate the 3-D model over ``t_out`` (:func:`railregen.vehicle.solve.
+    integrate_in_chunks`; explicit step at most :data:`EXPLICIT_MAX_STEP`)."""
+    return solve.integrate_in_chunks(
+        sc, sysd, t_out, model_integrators(sysd), method=solver_method(sc, sysd),
+        ny=sysd["ny"], last_power=len(sysd["configs"]) * N_POW - 1,
         explicit_max_step=min(sc.solver.max_step, EXPLICIT_MAX_STEP), z0=z0,
-        progress=progress, model="full vehicle")
+        progress=progress, status=status, model="full vehicle")
 
 
 WHEELS = tuple(f"wheelset{j + 1}.{side}" for j in range(4) for side in ("left", "right"))
@@ -411,7 +445,8 @@ def wheel_forces(contact: np.ndarray, names: tuple[str, ...]):
 
 
 def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None = None,
-                  contact=None, contact_constant: float | None = None) -> xr.Dataset:
+                  contact=None, contact_constant: float | None = None,
+                  status: Callable[[str], None] | None = None) -> xr.Dataset:
     """Simulate a scenario with the 3-D model; return all channels on the output grid.
 
     Same names as :func:`railregen.vehicle.run.simulate` where the quantity is the same
@@ -428,9 +463,8 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
     lay = sysd["layout"]
     fs = sc.solver.sample_rate
     t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
-    start = _time.perf_counter()
-    Z, Y, E, stats = integrate_full(sc, sysd, t_out, progress=progress)
-    wall = _time.perf_counter() - start
+    run = integrate_full(sc, sysd, t_out, progress=progress, status=status)
+    Z, Y, E = run.Z, run.Y, run.E
     speed = sysd["speed"]
     dist, vel, accel = profile_channels(sysd["profile"], t_out)
     ds = xr.Dataset(coords={"time": ("time", t_out, {"units": "s"}),
@@ -462,11 +496,7 @@ def simulate_full(sc: Scenario, progress: Callable[[float, float], None] | None 
         "speed_m_s": speed,
         "damper_types": [c.name for c in sysd["configs"]],
         "creep_law": sc.creep_law, "friction": sc.friction, "curve": sc.curve,
-        "solver_method": solver_method(sc, sysd), "solver_steps": int(stats[0]),
-        "solver_rejected_steps": int(stats[1]),
-        "solver_rhs_evaluations": int(stats[2]), "solver_jacobians": int(stats[3]),
-        "solver_newton_failures": int(stats[4]), "wall_time_s": wall,
-        "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
+        **solve.solver_attrs(run, float(t_out[-1])), "n_states": int(sysd["z0"].size),
         "outputs": sc.outputs, "track_model": "rigid",
         "static_contact_approach_m": float(sysd["z_static"][0]),
         **profile_attrs(sc, sysd["profile"]),

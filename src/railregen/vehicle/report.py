@@ -143,12 +143,17 @@ def _simulate_with_progress(scenario: Scenario, label: str, show: bool):
                   TextColumn("{task.completed:.1f}/{task.total:.1f} s simulated"),
                   TimeRemainingColumn(), transient=True) as bar:
         total = (scenario.run_in + scenario.length) / (scenario.speed_kmh / 3.6)
-        task = bar.add_task(f"vehicle run, primary damper {label}", total=total)
+        title = f"vehicle run, primary damper {label}"
+        task = bar.add_task(title, total=total)
 
         def report(done, total):
             bar.update(task, completed=done, total=total)
 
-        return simulate(scenario, progress=report)
+        def status(text):
+            # the compile phase shows as such instead of a bar stuck at 0 s
+            bar.update(task, description=f"{title}: {text}" if text != "integrating" else title)
+
+        return simulate(scenario, progress=report, status=status)
 
 
 def run_to_dir(sc: Scenario, out: Path, compare: str | None = None, *, progress: bool = True,

@@ -1,10 +1,13 @@
-"""Run a vehicle scenario: excitation → compiled solve → xarray Dataset with every channel."""
+"""Run a vehicle scenario: excitation → compiled solve → xarray Dataset with every channel.
+
+:func:`simulate` is the entry point for both models: it runs the vertical model here and hands
+``model = "full"`` to :mod:`railregen.vehicle.full_run`. What both models share lies below them:
+:mod:`railregen.vehicle.solve` (the solver choice and the chunked integration) and
+:mod:`railregen.vehicle.shared` (speed profile, measured track, damper channels).
+"""
 
 from __future__ import annotations
 
-import json
-import math
-import time as _time
 from collections.abc import Callable
 
 import numpy as np
@@ -13,19 +16,21 @@ import xarray as xr
 from railregen import __version__
 from railregen.config.damper import to_params
 from railregen.config.scenario import Scenario
-from railregen.damper import layout as L
 from railregen.damper.kernel import initial_state, n_states, state_scales
 from railregen.errors import RailregenInputError
-from railregen.solver.explicit import integrate_explicit
-from railregen.solver.integrators import integrate_blocks
 from railregen.track.excitation import wheel_excitation
 from railregen.track.irregularity import synthesise_irregularity
-from railregen.track.measured import (
-    MeasuredIrregularity,
-    read_irregularity_csv,
-    resample_irregularity,
+from railregen.vehicle import solve
+from railregen.vehicle.shared import (  # noqa: F401  (re-exported: the run API of earlier releases)
+    STANDARD_DAMPER_ENERGIES,
+    STANDARD_DAMPER_OUTPUTS,
+    damper_variables,
+    measured_irregularity,
+    profile_attrs,
+    profile_channels,
+    profile_time,
+    v_mean,
 )
-from railregen.track.speed import SpeedProfile
 from railregen.vehicle.track_layer import (
     TRACK_ELEMENTS,
     lump_spectral_radius,
@@ -36,21 +41,21 @@ from railregen.vehicle.vertical import (
     N_POW,
     NDOF,
     build_geometry,
+    integrate_vertical_dopri5,
+    integrate_vertical_imex,
+    integrate_vertical_tr_bdf2,
     kernel_args,
     output_layout,
     stored_energy_series,
-    vertical_eval,
-    vertical_jacobian,
 )
 
-STANDARD_DAMPER_OUTPUTS = ("force", "p_cap", "p_rod", "p_line", "p_accumulator", "omega",
-                           "current", "voltage_load", "power_in", "power_out")
-"""Damper output channels (``layout.OUTPUTS`` names) kept by ``Scenario.outputs="standard"``:
-those the summary, plots and report use. ``"full"`` keeps all of ``layout.OUTPUTS``."""
+INTEGRATORS = solve.ModelIntegrators(dopri5=integrate_vertical_dopri5,
+                                     tr_bdf2=integrate_vertical_tr_bdf2,
+                                     imex=integrate_vertical_imex)
+"""The vertical model's compiled integrators (cached on disk)."""
 
-STANDARD_DAMPER_ENERGIES = ("power_in", "power_out")
-"""Integrated damper powers kept as ``damper_energy_<name>`` by ``outputs="standard"`` (the
-summary's mean powers and energy balance); ``"full"`` also keeps each loss term's energy."""
+ARGS_DAMPER_SLOT = 9
+"""Position of the damper parameters in :func:`railregen.vehicle.vertical.kernel_args`."""
 
 
 def _excitation(sc: Scenario, geom, rate: float):
@@ -88,74 +93,6 @@ def _excitation(sc: Scenario, geom, rate: float):
     return r, rd, 1.0 / rate, duration, profile
 
 
-def profile_time(sc: Scenario, profile: SpeedProfile, distance: float) -> float:
-    """Time [s] at which the run has travelled ``distance`` [m] along its speed profile.
-
-    At constant speed V this is ``distance / V`` (the constant-speed runs' own formula, so a
-    constant profile gives the same samples); otherwise
-    :meth:`~railregen.track.speed.SpeedProfile.time_at`. A profile that stops first is an
-    input error naming ``speed_profile``.
-    """
-    _, _, v0, a = profile.breakpoints
-    if v0.size == 1 and a[0] == 0.0:
-        return distance / float(v0[0])
-    t = float(profile.time_at(distance))
-    if not np.isfinite(t):
-        stop = float(profile.distance(profile.breakpoints[0][-1]))
-        raise RailregenInputError(
-            f"speed_profile = {sc.speed_profile!r}: the train stops after {stop:g} m; allowed: "
-            f"a profile that covers run_in + length = {sc.run_in + sc.length:g} m")
-    return t
-
-
-def profile_channels(profile: SpeedProfile, t: np.ndarray):
-    """Travelled distance [m], speed [m/s] and acceleration [m/s²] on the output grid
-    (closed forms of :class:`~railregen.track.speed.SpeedProfile`)."""
-    return (np.asarray(profile.distance(t), float), np.asarray(profile.speed(t), float),
-            np.asarray(profile.acceleration(t), float))
-
-
-def profile_attrs(sc: Scenario, profile: SpeedProfile) -> dict:
-    """Dataset attributes recording the speed profile (segment breakpoints, source)."""
-    t0, s0, v0, a = profile.breakpoints
-    return {"speed_profile": "constant" if sc.speed_profile is None
-            else (sc.speed_profile if isinstance(sc.speed_profile, str)
-                  else json.dumps(sc.speed_profile)),
-            "speed_profile_t0_s": t0.tolist(), "speed_profile_s0_m": s0.tolist(),
-            "speed_profile_v0_m_s": v0.tolist(), "speed_profile_a_m_s2": a.tolist()}
-
-
-def measured_irregularity(sc: Scenario, span: float):
-    """The scenario's measured irregularity CSV cut to ``run_in + length + span`` and resampled
-    onto a uniform grid (:func:`_excitation`); all four rail signals (a missing one is zero)."""
-    path = sc.measured_track()
-    total = sc.run_in + sc.length
-    try:
-        m = read_irregularity_csv(path)
-    except RailregenInputError as exc:
-        raise RailregenInputError(f"track: {exc}") from None
-    if not {"left_vertical", "right_vertical"} & set(m.measured):
-        raise RailregenInputError(
-            f"track = {str(path)!r}: no vertical column; allowed: left_vertical and/or "
-            f"right_vertical (a missing rail is zero)")
-    need = total + span
-    covered = float(m.distance[-1] - m.distance[0])
-    if covered < need * (1 - 1e-12):
-        raise RailregenInputError(
-            f"track = {str(path)!r}: the measured irregularity covers {covered:g} m; "
-            f"allowed: at least {need:g} m (run_in {sc.run_in:g} + length {sc.length:g} + "
-            f"wheel span {span:g} m)")
-    k = min(int(np.searchsorted(m.distance, m.distance[0] + need * (1 - 1e-12))),
-            m.distance.size - 1)
-    cut = MeasuredIrregularity(m.distance[:k + 1],
-                               {n: a[:k + 1] for n, a in m.signals.items()},
-                               m.measured, m.source)
-    extent = float(cut.distance[-1] - cut.distance[0])
-    step = max(float(np.min(np.diff(cut.distance))), 0.1)
-    spacing = extent / math.ceil(extent / step - 1e-9)
-    return resample_irregularity(cut, spacing=spacing)
-
-
 def build_system(sc: Scenario):
     """Everything the compiled right-hand side needs, plus bookkeeping for the results.
 
@@ -184,19 +121,10 @@ def build_system(sc: Scenario):
     return {"vehicle": v, "geometry": geom, "configs": configs, "args": args, "z0": z0,
             "atol_scale": np.concatenate(scales), "duration": duration, "speed": speed,
             "run_in_time": ramp, "damper_params": dP, "damper_offsets": off, "damper_sizes": nz,
-            "track_layer": track, "n_head": 2 * nq, "profile": profile}
+            "track_layer": track, "n_head": 2 * nq, "profile": profile, "mass": geom.mass,
+            "damper_G": geom.damper_G, "damper_names": geom.damper_names,
+            "args_damper_slot": ARGS_DAMPER_SLOT}
 
-
-def v_mean(profile: SpeedProfile, duration: float) -> float:
-    """Mean speed over ``[0, duration]`` [m/s]: the constant speed, or distance / time."""
-    _, _, v0, a = profile.breakpoints
-    if v0.size == 1 and a[0] == 0.0:
-        return float(v0[0])
-    return float(profile.distance(duration)) / duration
-
-
-CHUNK_S = 1.0
-"""Simulated time per call of the compiled integrator [s]; progress is reported in between."""
 
 EXPLICIT_TRACK_LIMIT = 2.0e4
 """Largest track-lump eigenvalue |λ| [rad/s] for which ``solver.method = "auto"`` keeps the
@@ -205,103 +133,52 @@ steps at 2.8x less work per step than TR-BDF2's ~6 600 on the ballasted preset (
 rad/s); its stable step 3.3/|λ| falls below TR-BDF2's accuracy-limited step / 2.8 near 2.5e4."""
 
 
+def track_spectral_radius(sysd: dict) -> float:
+    """Largest eigenvalue |λ| [rad/s] of a track lump on its pad and the contact (0 rigid)."""
+    track = sysd.get("track_layer")
+    if track is None:
+        return 0.0
+    geom = sysd["geometry"]
+    k_c = 1.5 * float(geom.contact_static[0]) ** (1 / 3) / sysd["vehicle"].contact_constant
+    return float(lump_spectral_radius(track, k_c))
+
+
 def solver_method(sc: Scenario, sysd: dict) -> str:
-    """``"dopri5"`` or ``"tr-bdf2"``: the scenario's choice, or by the dampers for ``"auto"``.
+    """``"imex"``, ``"tr-bdf2"`` or ``"dopri5"`` (:func:`railregen.vehicle.solve.choose_method`).
 
     Conventional dampers leave the vehicle non-stiff (fastest modes: wheelsets on the contact,
-    about 1 100–1 500 rad/s), where the explicit fifth-order method is cheaper; any regenerative
-    damper makes it stiff.
+    about 1 100–1 500 rad/s), where the explicit fifth-order method is cheaper, unless a track
+    layer is far stiffer than the presets (4 000–4 200 rad/s; e.g. the rigid-limit test's
+    1e12 N/m, 1 kg), whose stable step would fall far below the implicit method's.
     """
-    if sc.solver.method != "auto":
-        return sc.solver.method
-    kinds = {int(p[L.KIND]) for p in sysd["damper_params"]}
-    if L.REGENERATIVE in kinds:
-        return "tr-bdf2"
-    track = sysd.get("track_layer")
-    if track is not None:
-        # a track layer's rail on pad and contact (presets: 4 000-4 200 rad/s) still suits the
-        # explicit method; a much stiffer or lighter one (e.g. the rigid-limit test's 1e12 N/m,
-        # 1 kg) would force its step far below the implicit method's
-        geom = sysd["geometry"]
-        k_c = 1.5 * float(geom.contact_static[0]) ** (1 / 3) / sysd["vehicle"].contact_constant
-        if lump_spectral_radius(track, k_c) > EXPLICIT_TRACK_LIMIT:
-            return "tr-bdf2"
-    return "dopri5"
-
-
-def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, *, method: str, rhs,
-                        jacobian, ny: int, last_power: int, explicit_max_step: float,
-                        z0: np.ndarray | None = None,
-                        progress: Callable[[float, float], None] | None = None,
-                        model: str = "vehicle"):
-    """Run a compiled integrator over ``t_out`` in chunks of :data:`CHUNK_S` simulated seconds
-    (either model: ``rhs`` / ``jacobian`` its compiled right-hand side and Jacobian).
-
-    ``method``: ``"dopri5"``, Dormand–Prince 5(4) with steps up to ``explicit_max_step``,
-    or ``"tr-bdf2"``, the block-structured TR-BDF2 (the model's ``solver_method``). Outputs
-    ``0 … last_power`` are integrated in time (the damper energies). Each chunk restarts from
-    the previous chunk's final state (which the integrator lands on exactly), energies are
-    carried over, and the solver counters are summed. Between chunks
-    ``progress(simulated_s, total_s)`` is called.
-
-    Returns ``Z, Y, E, stats`` (states, outputs, integrated outputs, solver counters).
-    """
-    per = max(int(round(CHUNK_S * sc.solver.sample_rate)), 1)
-    z = sysd["z0"] if z0 is None else np.asarray(z0, float)
-    atol = sysd["atol_scale"] * sc.solver.rtol
-    parts_z, parts_y, parts_e = [], [], []
-    stats = np.zeros(6, dtype=np.int64)
-    e0 = np.zeros(last_power + 1)
-    k = 0
-    while k < t_out.size - 1:
-        chunk = t_out[k:min(k + per, t_out.size - 1) + 1]
-        if method == "dopri5":
-            Z, Y, E, st = integrate_explicit(rhs, sysd["args"], z, chunk, ny, 0, last_power,
-                                             sc.solver.rtol, atol, explicit_max_step,
-                                             50_000_000)
-        else:
-            # block-structured iteration matrix: vehicle states, then each damper's own states
-            Z, Y, E, st = integrate_blocks(
-                rhs, jacobian, sysd["args"], z, chunk, ny, 0, last_power, sc.solver.rtol,
-                atol, sc.solver.max_step, 0, 50_000_000, sysd["n_head"],
-                sysd["damper_offsets"], sysd["damper_sizes"])
-        stats[:5] += st[:5]
-        if st[5]:
-            raise RuntimeError(f"{model} integration gave up after {stats[0]} steps "
-                               f"at t = {chunk[Z.shape[0] - 1]:.4f} s")
-        first = 0 if k == 0 else 1
-        parts_z.append(Z[first:])
-        parts_y.append(Y[first:])
-        parts_e.append(E[first:] + e0)
-        e0 = e0 + E[-1]
-        z = Z[-1].copy()
-        k += chunk.size - 1
-        if progress is not None:
-            progress(float(t_out[k]), float(t_out[-1]))
-    return np.concatenate(parts_z), np.concatenate(parts_y), np.concatenate(parts_e), stats
+    return solve.choose_method(sc, sysd,
+                               explicit_ok=track_spectral_radius(sysd) <= EXPLICIT_TRACK_LIMIT)
 
 
 def _integrate(sc: Scenario, sysd: dict, t_out: np.ndarray, ny: int, n_power: int,
-               progress: Callable[[float, float], None] | None):
-    """The vertical model over ``t_out`` (:func:`integrate_in_chunks`; outputs
-    ``0 … n_power`` integrated)."""
-    return integrate_in_chunks(sc, sysd, t_out, method=solver_method(sc, sysd),
-                               rhs=vertical_eval, jacobian=vertical_jacobian, ny=ny,
-                               last_power=n_power, explicit_max_step=sc.solver.max_step,
-                               progress=progress)
+               progress: Callable[[float, float], None] | None,
+               status: Callable[[str], None] | None = None) -> solve.Integration:
+    """The vertical model over ``t_out`` (:func:`railregen.vehicle.solve.integrate_in_chunks`;
+    outputs ``0 … n_power`` integrated)."""
+    return solve.integrate_in_chunks(sc, sysd, t_out, INTEGRATORS,
+                                     method=solver_method(sc, sysd), ny=ny,
+                                     last_power=n_power, explicit_max_step=sc.solver.max_step,
+                                     stiffest=track_spectral_radius(sysd), progress=progress,
+                                     status=status)
 
 
-def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = None
-             ) -> xr.Dataset:
+def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = None,
+             status: Callable[[str], None] | None = None) -> xr.Dataset:
     """Simulate a scenario; return all channels on the output grid (design.md §5).
 
-    ``progress(simulated_s, total_s)``, if given, is called about once per simulated second.
+    ``progress(simulated_s, total_s)``, if given, is called about once per simulated second;
+    ``status(text)`` when the phase changes (compiling, integrating).
     ``sc.model = "full"`` runs the 3-D model (:func:`railregen.vehicle.full_run.simulate_full`).
     """
     if sc.model == "full":
         from railregen.vehicle.full_run import simulate_full
 
-        return simulate_full(sc, progress)
+        return simulate_full(sc, progress, status=status)
     sysd = build_system(sc)
     geom = sysd["geometry"]
     nd = len(sysd["configs"])
@@ -311,10 +188,9 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
     ny = lay["_total"][1]
     fs = sc.solver.sample_rate
     t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
-    start = _time.perf_counter()
     # quadrature block: damper powers, rail power, then the track elements' dissipation
-    Z, Y, E, stats = _integrate(sc, sysd, t_out, ny, nd * N_POW + 2 * n_l, progress)
-    wall = _time.perf_counter() - start
+    run = _integrate(sc, sysd, t_out, ny, nd * N_POW + 2 * n_l, progress, status)
+    Z, Y, E = run.Z, run.Y, run.E
     stored = stored_energy_series(np.ascontiguousarray(Z), sysd["args"], t_out)
     names = geom.damper_names
     dist, vel, accel = profile_channels(sysd["profile"], t_out)
@@ -352,43 +228,12 @@ def simulate(sc: Scenario, progress: Callable[[float, float], None] | None = Non
         "evaluation_start_s": float(sysd["run_in_time"]),
         "speed_m_s": sysd["speed"],
         "damper_types": [c.name for c in sysd["configs"]],
-        "solver_method": solver_method(sc, sysd), "solver_steps": int(stats[0]),
-        "solver_rejected_steps": int(stats[1]),
-        "solver_rhs_evaluations": int(stats[2]), "solver_jacobians": int(stats[3]),
-        "solver_newton_failures": int(stats[4]), "wall_time_s": wall,
-        "simulated_time_s": float(t_out[-1]), "n_states": int(sysd["z0"].size),
+        **solve.solver_attrs(run, float(t_out[-1])), "n_states": int(sysd["z0"].size),
         "outputs": sc.outputs,
         "track_model": "rigid" if track is None else track.name,
         **profile_attrs(sc, sysd["profile"]),
     })
     return ds
-
-
-def damper_variables(ds: xr.Dataset, Y, E, lay: dict, nd: int, outputs: str) -> None:
-    """Every damper's displacement, velocity, output channels and integrated powers.
-
-    ``lay`` is the model's output layout (``damper_x``, ``damper_v``, ``damper_outputs``; the
-    damper powers first in ``E``); ``outputs`` is ``Scenario.outputs``: ``"standard"`` keeps
-    :data:`STANDARD_DAMPER_OUTPUTS` and :data:`STANDARD_DAMPER_ENERGIES`, ``"full"`` all.
-    Shared by the vertical and the 3-D model.
-    """
-    x0, _ = lay["damper_x"]
-    v0, _ = lay["damper_v"]
-    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
-    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
-    o0, _ = lay["damper_outputs"]
-    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
-    full = outputs == "full"
-    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
-        if full or name in STANDARD_DAMPER_OUTPUTS:
-            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
-                                    {"units": unit, "long_name": desc})
-    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
-    for j in range(N_POW):
-        name = L.OUTPUTS[L.POWER_FIRST + j][0]
-        if full or name in STANDARD_DAMPER_ENERGIES:
-            ds[f"damper_energy_{name}"] = (("time", "damper"),
-                                           epow[:, :, j].copy(), {"units": "J"})
 
 
 def _track_variables(ds: xr.Dataset, Z, Y, E, lay, geom, nd: int) -> None:

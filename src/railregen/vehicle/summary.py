@@ -85,6 +85,7 @@ def run_summary(ds: xr.Dataset, spectra: xr.Dataset | None = None) -> dict:
         "simulated_time_s": float(ds.attrs["simulated_time_s"]),
         "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
         "wall_time_s": float(ds.attrs["wall_time_s"]),
+        "compile_time_s": float(ds.attrs.get("compile_time_s", 0.0)),
         "real_time_factor": float(ds.attrs["simulated_time_s"] / ds.attrs["wall_time_s"]),
         "solver": {k.removeprefix("solver_"): ds.attrs[k] for k in ds.attrs
                    if k.startswith("solver_")},
@@ -277,6 +278,7 @@ def full_run_summary(ds: xr.Dataset, spectra: xr.Dataset) -> dict:
         "simulated_time_s": float(ds.attrs["simulated_time_s"]),
         "evaluated_distance_m": float(ds["distance"].values[w][-1] - ds["distance"].values[w][0]),
         "wall_time_s": float(ds.attrs["wall_time_s"]),
+        "compile_time_s": float(ds.attrs.get("compile_time_s", 0.0)),
         "real_time_factor": float(ds.attrs["simulated_time_s"] / ds.attrs["wall_time_s"]),
         "solver": {k.removeprefix("solver_"): ds.attrs[k] for k in ds.attrs
                    if k.startswith("solver_")},

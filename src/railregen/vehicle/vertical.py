@@ -38,6 +38,9 @@ from numba import njit
 from railregen.config.vehicle import VehicleConfig
 from railregen.damper import layout as L
 from railregen.damper.kernel import damper_eval, damper_stored_energy
+from railregen.solver.explicit import integrate_explicit
+from railregen.solver.imex import integrate_imex
+from railregen.solver.integrators import integrate_blocks
 
 GRAVITY = 9.81
 DOF_NAMES = (
@@ -434,7 +437,7 @@ def linearise(geom: VerticalGeometry, contact_constant: float, damping: np.ndarr
     return M, C, K, K_r, np.zeros_like(K_r), k_h
 
 
-@njit  # not cached: takes a function argument (see solver.integrators)
+@njit(inline="always")  # inlined: its function argument is never materialised, so callers cache
 def vertical_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
     """Structured Jacobian ``∂f/∂z`` of :func:`vertical_eval` (same signature as the dense one).
 
@@ -534,3 +537,48 @@ def vertical_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats):
             jac[nq + i, j] = -kq[i, j] / mass[i]
             jac[nq + i, nq + j] = -cq[i, j] / mass[i]
     stats[3] += 1
+
+
+@njit(cache=True)
+def vertical_motion(t, z, args, x, v):
+    """Extension ``x`` [m] and extension rate ``v`` [m/s] of every damper (``Δ = G·q``), the
+    kinematics the IMEX integrator needs for the dampers' implicit stages."""
+    nq = args[0].shape[0]
+    d_ptr, d_idx, d_val = args[16][3], args[16][4], args[16][5]
+    for d in range(d_ptr.shape[0] - 1):
+        xd = 0.0
+        vd = 0.0
+        for k in range(d_ptr[d], d_ptr[d + 1]):
+            xd += d_val[k] * z[d_idx[k]]
+            vd += d_val[k] * z[nq + d_idx[k]]
+        x[d] = xd
+        v[d] = vd
+
+
+# The vertical model's integrators, one compiled specialisation each: they name the right-hand
+# side as a global instead of taking it as an argument, so numba caches them on disk and a new
+# process compiles nothing (solver.imex module notes).
+
+@njit(cache=True)
+def integrate_vertical_dopri5(args, z0, t_out, ny, power_last, rtol, atol, h_max, max_steps):
+    """:func:`railregen.solver.explicit.integrate_explicit` on :func:`vertical_eval`."""
+    return integrate_explicit(vertical_eval, args, z0, t_out, ny, 0, power_last, rtol, atol,
+                              h_max, max_steps)
+
+
+@njit(cache=True)
+def integrate_vertical_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_max, max_steps,
+                               n_head, block_off, block_size):
+    """:func:`railregen.solver.integrators.integrate_blocks` on :func:`vertical_eval` with the
+    structured :func:`vertical_jacobian`."""
+    return integrate_blocks(vertical_eval, vertical_jacobian, args, z0, t_out, ny, 0,
+                            power_last, rtol, atol, h_max, 0, max_steps, n_head, block_off,
+                            block_size)
+
+
+@njit(cache=True)
+def integrate_vertical_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
+                            imp_damper, dP, max_node_failures):
+    """:func:`railregen.solver.imex.integrate_imex` on :func:`vertical_eval`."""
+    return integrate_imex(vertical_eval, vertical_motion, args, z0, t_out, ny, 0, power_last,
+                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures)

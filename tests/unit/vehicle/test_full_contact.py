@@ -103,12 +103,12 @@ def test_steady_curve_quasi_static_balance():
 
 
 def test_regenerative_primary_dampers_run_in_full_model():
-    """A PSRD in the 8 primary positions (implicit solver): finite, positive regenerated
+    """A PSRD in the 8 primary positions (IMEX integrator): finite, positive regenerated
     power of the order of the vertical model's (tens of watts at 350 km/h)."""
     sc = scenario_from_dict({"model": "full", "primary_damper": "psrd", "speed_kmh": 350.0,
                              "length": 60.0, "run_in": 40.0})
     ds = simulate_full(sc)
-    assert ds.attrs["solver_method"] == "tr-bdf2"
+    assert ds.attrs["solver_method"] == "imex"
     prim = [i for i, n in enumerate(ds["damper"].values) if str(n).startswith("primary")]
     w = ds["time"].values >= ds.attrs["evaluation_start_s"]
     t = ds["time"].values[w]

@@ -1,0 +1,137 @@
+"""Pieces both vehicle models use (the vertical :mod:`railregen.vehicle.run` and the 3-D
+:mod:`railregen.vehicle.full_run`): the speed profile's time and channels, the measured
+irregularity cut to a run, and the damper channels of the results Dataset."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import xarray as xr
+
+from railregen.config.scenario import Scenario
+from railregen.damper import layout as L
+from railregen.errors import RailregenInputError
+from railregen.track.measured import (
+    MeasuredIrregularity,
+    read_irregularity_csv,
+    resample_irregularity,
+)
+from railregen.track.speed import SpeedProfile
+
+N_POW = L.POWER_LAST - L.POWER_FIRST + 1
+"""Integrated power channels per damper (input power, each loss, output power)."""
+
+STANDARD_DAMPER_OUTPUTS = ("force", "p_cap", "p_rod", "p_line", "p_accumulator", "omega",
+                           "current", "voltage_load", "power_in", "power_out")
+"""Damper output channels (``layout.OUTPUTS`` names) kept by ``Scenario.outputs="standard"``:
+those the summary, plots and report use. ``"full"`` keeps all of ``layout.OUTPUTS``."""
+
+
+STANDARD_DAMPER_ENERGIES = ("power_in", "power_out")
+"""Integrated damper powers kept as ``damper_energy_<name>`` by ``outputs="standard"`` (the
+summary's mean powers and energy balance); ``"full"`` also keeps each loss term's energy."""
+
+
+def profile_time(sc: Scenario, profile: SpeedProfile, distance: float) -> float:
+    """Time [s] at which the run has travelled ``distance`` [m] along its speed profile.
+
+    At constant speed V this is ``distance / V`` (the constant-speed runs' own formula, so a
+    constant profile gives the same samples); otherwise
+    :meth:`~railregen.track.speed.SpeedProfile.time_at`. A profile that stops first is an
+    input error naming ``speed_profile``.
+    """
+    _, _, v0, a = profile.breakpoints
+    if v0.size == 1 and a[0] == 0.0:
+        return distance / float(v0[0])
+    t = float(profile.time_at(distance))
+    if not np.isfinite(t):
+        stop = float(profile.distance(profile.breakpoints[0][-1]))
+        raise RailregenInputError(
+            f"speed_profile = {sc.speed_profile!r}: the train stops after {stop:g} m; allowed: "
+            f"a profile that covers run_in + length = {sc.run_in + sc.length:g} m")
+    return t
+
+
+def profile_channels(profile: SpeedProfile, t: np.ndarray):
+    """Travelled distance [m], speed [m/s] and acceleration [m/s²] on the output grid
+    (closed forms of :class:`~railregen.track.speed.SpeedProfile`)."""
+    return (np.asarray(profile.distance(t), float), np.asarray(profile.speed(t), float),
+            np.asarray(profile.acceleration(t), float))
+
+
+def profile_attrs(sc: Scenario, profile: SpeedProfile) -> dict:
+    """Dataset attributes recording the speed profile (segment breakpoints, source)."""
+    t0, s0, v0, a = profile.breakpoints
+    return {"speed_profile": "constant" if sc.speed_profile is None
+            else (sc.speed_profile if isinstance(sc.speed_profile, str)
+                  else json.dumps(sc.speed_profile)),
+            "speed_profile_t0_s": t0.tolist(), "speed_profile_s0_m": s0.tolist(),
+            "speed_profile_v0_m_s": v0.tolist(), "speed_profile_a_m_s2": a.tolist()}
+
+
+def measured_irregularity(sc: Scenario, span: float):
+    """The scenario's measured irregularity CSV cut to ``run_in + length + span`` and resampled
+    onto a uniform grid (:func:`_excitation`); all four rail signals (a missing one is zero)."""
+    path = sc.measured_track()
+    total = sc.run_in + sc.length
+    try:
+        m = read_irregularity_csv(path)
+    except RailregenInputError as exc:
+        raise RailregenInputError(f"track: {exc}") from None
+    if not {"left_vertical", "right_vertical"} & set(m.measured):
+        raise RailregenInputError(
+            f"track = {str(path)!r}: no vertical column; allowed: left_vertical and/or "
+            f"right_vertical (a missing rail is zero)")
+    need = total + span
+    covered = float(m.distance[-1] - m.distance[0])
+    if covered < need * (1 - 1e-12):
+        raise RailregenInputError(
+            f"track = {str(path)!r}: the measured irregularity covers {covered:g} m; "
+            f"allowed: at least {need:g} m (run_in {sc.run_in:g} + length {sc.length:g} + "
+            f"wheel span {span:g} m)")
+    k = min(int(np.searchsorted(m.distance, m.distance[0] + need * (1 - 1e-12))),
+            m.distance.size - 1)
+    cut = MeasuredIrregularity(m.distance[:k + 1],
+                               {n: a[:k + 1] for n, a in m.signals.items()},
+                               m.measured, m.source)
+    extent = float(cut.distance[-1] - cut.distance[0])
+    step = max(float(np.min(np.diff(cut.distance))), 0.1)
+    spacing = extent / math.ceil(extent / step - 1e-9)
+    return resample_irregularity(cut, spacing=spacing)
+
+
+def v_mean(profile: SpeedProfile, duration: float) -> float:
+    """Mean speed over ``[0, duration]`` [m/s]: the constant speed, or distance / time."""
+    _, _, v0, a = profile.breakpoints
+    if v0.size == 1 and a[0] == 0.0:
+        return float(v0[0])
+    return float(profile.distance(duration)) / duration
+
+
+def damper_variables(ds: xr.Dataset, Y, E, lay: dict, nd: int, outputs: str) -> None:
+    """Every damper's displacement, velocity, output channels and integrated powers.
+
+    ``lay`` is the model's output layout (``damper_x``, ``damper_v``, ``damper_outputs``; the
+    damper powers first in ``E``); ``outputs`` is ``Scenario.outputs``: ``"standard"`` keeps
+    :data:`STANDARD_DAMPER_OUTPUTS` and :data:`STANDARD_DAMPER_ENERGIES`, ``"full"`` all.
+    Shared by the vertical and the 3-D model.
+    """
+    x0, _ = lay["damper_x"]
+    v0, _ = lay["damper_v"]
+    ds["damper_displacement"] = (("time", "damper"), Y[:, x0:x0 + nd].copy(), {"units": "m"})
+    ds["damper_velocity"] = (("time", "damper"), Y[:, v0:v0 + nd].copy(), {"units": "m/s"})
+    o0, _ = lay["damper_outputs"]
+    dout = Y[:, o0:o0 + nd * L.NY].reshape(-1, nd, L.NY)
+    full = outputs == "full"
+    for i, (name, unit, desc) in enumerate(L.OUTPUTS):
+        if full or name in STANDARD_DAMPER_OUTPUTS:
+            ds[f"damper_{name}"] = (("time", "damper"), dout[:, :, i].copy(),
+                                    {"units": unit, "long_name": desc})
+    epow = E[:, :nd * N_POW].reshape(-1, nd, N_POW)
+    for j in range(N_POW):
+        name = L.OUTPUTS[L.POWER_FIRST + j][0]
+        if full or name in STANDARD_DAMPER_ENERGIES:
+            ds[f"damper_energy_{name}"] = (("time", "damper"),
+                                           epow[:, :, j].copy(), {"units": "J"})

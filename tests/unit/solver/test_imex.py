@@ -1,0 +1,97 @@
+"""ARS(3,4,3) IMEX integrator: the tableau's order conditions (Butcher theory, from outside the
+code), the explicit part's observed order on a closed-form oscillator, its energy quadrature,
+and the imaginary-axis stability limit quoted in the docs."""
+
+import numpy as np
+from numba import njit
+
+from railregen.solver import imex
+
+
+def test_tableaux_meet_the_order_conditions_of_a_third_order_imex_pair():
+    # Ascher, Ruuth & Spiteri (1997) §2: both tableaux third order, the coupling conditions
+    # too (Kennedy & Carpenter 2003, Table 3): b·c = 1/2, b·c² = 1/3, b·A·c = 1/6 for every
+    # combination of A_E and A_I in the last condition
+    ae, ai, b, c = imex.A_EXPLICIT, imex.A_IMPLICIT, imex.B, imex.C
+    tol = 1e-9  # the paper prints the explicit coefficients to 10 digits
+    for a in (ae, ai):
+        np.testing.assert_allclose(a.sum(axis=1), c, atol=tol)
+    assert abs(b.sum() - 1.0) < 1e-15
+    assert abs(b @ c - 0.5) < tol
+    assert abs(b @ c**2 - 1 / 3) < tol
+    for a1 in (ae, ai):
+        for a2 in (ae, ai):
+            assert abs(b @ a1 @ a2.sum(axis=1) - 1 / 6) < tol
+    # stiffly accurate, L-stable implicit part: its last row is b; R(∞) = 0
+    np.testing.assert_allclose(ai[-1], b)
+    sub = ai[1:, 1:]
+    r_inf = 1.0 - b[1:] @ np.linalg.solve(sub, np.ones(3))
+    assert abs(r_inf) < 1e-12
+    # γ is the root of 6γ³ − 18γ² + 9γ − 1 in (1/6, 1/2)
+    g = imex.GAMMA
+    assert abs(6 * g**3 - 18 * g**2 + 9 * g - 1) < 1e-14
+
+
+@njit
+def _oscillator(t, z, args, dz, y):
+    m, c, k = args
+    dz[0] = z[1]
+    dz[1] = -(c * z[1] + k * z[0]) / m
+    y[0] = c * z[1] * z[1]  # dissipated power
+
+
+@njit
+def _no_dampers(t, z, args, x, v):
+    pass
+
+
+def _run(h_per_out, t_end=0.02, out=1e-3):
+    m, k = 1751.8, 2.6e9            # a wheelset on its Hertz contact, 1 218 rad/s
+    c = 0.04 * np.sqrt(k * m)
+    t_out = np.arange(0.0, t_end + out / 2, out)
+    e = np.zeros(0, dtype=np.int64)
+    Z, Y, E, st = imex.integrate_imex(_oscillator, _no_dampers, (m, c, k),
+                                      np.array([1e-4, 0.0]), t_out, 1, 0, 0, h_per_out, e, e,
+                                      e, np.zeros((1, 52)), 10)
+    wn = np.sqrt(k / m)
+    zeta = c / (2 * np.sqrt(k * m))
+    wd = wn * np.sqrt(1 - zeta**2)
+    x = 1e-4 * np.exp(-zeta * wn * t_out) * (np.cos(wd * t_out)
+                                            + zeta * wn / wd * np.sin(wd * t_out))
+    stored = 0.5 * m * Z[:, 1] ** 2 + 0.5 * k * Z[:, 0] ** 2
+    return Z, E, st, x, stored, 0.5 * k * 1e-8
+
+
+def test_explicit_part_converges_at_its_linear_order_and_energies_close():
+    # on a linear problem the explicit part's stability polynomial is that of exp(z) to z⁴
+    # (b·Aᵏ·1 = 1/(k+1)!, k ≤ 3, checked here), so the observed order is 4, not the
+    # method's nonlinear order 3
+    one = np.ones(4)
+    for k, want in enumerate((1.0, 0.5, 1 / 6, 1 / 24)):
+        assert abs(imex.B @ np.linalg.matrix_power(imex.A_EXPLICIT, k) @ one - want) < 1e-9
+    errs, balances = [], []
+    for n_sub in (4, 8, 16):            # h = 0.25, 0.125, 0.0625 ms (hω = 0.30 … 0.08)
+        Z, E, st, x, stored, e0 = _run(n_sub)
+        assert st[imex.STAT_FAILED] == 0 and st[imex.STAT_STEPS] == 20 * n_sub
+        errs.append(np.max(np.abs(Z[:, 0] - x)))
+        # the integrated dissipation equals the loss of stored energy up to the step error
+        balances.append(np.max(np.abs(e0 - stored - E[:, 0])) / e0)
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 3.7) and np.all(orders < 4.3), orders
+    b_orders = np.log2(np.array(balances[:-1]) / np.array(balances[1:]))
+    assert np.all(b_orders > 2.5), b_orders
+    assert balances[-1] < 1e-5
+
+
+def test_explicit_stability_limit_on_the_imaginary_axis():
+    # its polynomial being RK4's (test above), the explicit part is stable on the imaginary
+    # axis up to |hλ| = 2√2 ≈ 2.83 (docs/model.md)
+    y = np.linspace(0.01, 3.0, 300)
+    r = np.array([imex.explicit_stability_limit(imex.A_EXPLICIT, imex.B, v) for v in y])
+    limit = y[np.argmax(r > 1.0 + 1e-9)]
+    assert abs(limit - 2 * np.sqrt(2)) < 0.02, limit
+    # the classical RK4 tableau as an outside check of the function: its limit is 2√2
+    a4 = np.array([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]])
+    b4 = np.array([1, 2, 2, 1]) / 6
+    r4 = np.array([imex.explicit_stability_limit(a4, b4, v) for v in y])
+    assert abs(y[np.argmax(r4 > 1.0 + 1e-12)] - 2 * np.sqrt(2)) < 0.02
