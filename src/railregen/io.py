@@ -5,7 +5,9 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import xarray as xr
@@ -55,6 +57,37 @@ def write_json(data: dict, path: Path) -> Path:
     return atomic_write(path, lambda fh: json.dump(_clean(data), fh, indent=2))
 
 
+@contextmanager
+def _local_write_lock():
+    """Make xarray take a lock of this process when it writes a file, whatever runs us.
+
+    xarray chooses its write lock by the dask scheduler in effect: inside a Dask worker that is
+    the worker's client, so it asks the scheduler for a ``distributed.Lock`` named after the
+    target, which fails for an in-memory target (``Semaphore or Lock <_io.BytesIO ...> not
+    known``) and costs a scheduler round trip for a path. Our Datasets are in memory (numpy,
+    no dask arrays), so nothing is computed in parallel while writing and no lock across
+    processes is needed: the synchronous scheduler, for the duration of the write, gives the
+    lock of one process. Without dask installed there is nothing to choose.
+    """
+    if "dask" not in sys.modules:
+        yield
+        return
+    import dask
+
+    with dask.config.set(scheduler="synchronous"):
+        yield
+
+
+def netcdf_bytes(ds: xr.Dataset) -> bytes:
+    """The Dataset encoded as NetCDF-4 (h5netcdf engine) in memory: the bytes
+    :func:`write_netcdf` would write, safe in a process-pool or Dask worker."""
+    with _local_write_lock():
+        return bytes(ds.to_netcdf(engine="h5netcdf"))
+
+
 def write_netcdf(ds: xr.Dataset, path: Path) -> Path:
     """Write a Dataset to NetCDF (h5netcdf engine) atomically."""
-    return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
+    def w(tmp):
+        with _local_write_lock():
+            ds.to_netcdf(tmp, engine="h5netcdf")
+    return _atomic(path, w)

@@ -65,11 +65,12 @@ def warm_up() -> None:
 def execute_run(config_json: str) -> dict:
     """Simulate one validated scenario (its ``model_dump_json``) and summarise it.
 
-    Returns ``{"status": "ok", "summary": dict, "netcdf": bytes}`` (the Dataset encoded as
-    :func:`railregen.io.write_netcdf` would write it: encoding here keeps that cost in the
-    parallel workers, and the sweep process only writes the bytes), or, when the simulation
-    raised, ``{"status": "failed", "error_type", "error", "traceback"}``: a run's own error is
-    data, so the executor reports only failures of the infrastructure.
+    Returns ``{"status": "ok", "summary": dict, "netcdf": bytes}`` (the Dataset encoded by
+    :func:`railregen.io.netcdf_bytes`, as :func:`railregen.io.write_netcdf` would write it,
+    with no lock across processes: encoding here keeps that cost in the parallel workers, and
+    the sweep process only writes the bytes), or, when the simulation raised,
+    ``{"status": "failed", "error_type", "error", "traceback"}``: a run's own error is data,
+    so the executor reports only failures of the infrastructure.
     """
     import json
 
@@ -77,13 +78,14 @@ def execute_run(config_json: str) -> dict:
     start = time.perf_counter()
     try:
         from railregen.config.scenario import scenario_from_dict
+        from railregen.io import netcdf_bytes
         from railregen.vehicle.run import simulate
         from railregen.vehicle.summary import run_summary
 
         sc = scenario_from_dict(json.loads(config_json))
         ds = simulate(sc)
         summary = run_summary(ds)
-        netcdf = bytes(ds.to_netcdf(engine="h5netcdf"))
+        netcdf = netcdf_bytes(ds)
     except Exception as exc:  # noqa: BLE001 - recorded as the run's error
         return {"status": "failed", "error_type": type(exc).__name__,
                 "error": f"{type(exc).__name__}: {exc}".splitlines()[0],

@@ -4,10 +4,25 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 import yaml
 
 TIMING = ["wall_time_s", "real_time_factor"]
 
+
+def _same_runs(a: Path, b: Path) -> None:
+    """Two sweep folders hold the same run files, and each pair of ``.nc`` has the same
+    data variables, coordinates and configuration (the solver's wall time may differ)."""
+    names = sorted(p.name for p in (a / "runs").iterdir())
+    assert names == sorted(p.name for p in (b / "runs").iterdir())
+    assert names and not [n for n in names if n.startswith(".")]
+    for name in names:
+        if not name.endswith(".nc"):
+            continue
+        with xr.open_dataset(a / "runs" / name, engine="h5netcdf") as x, \
+                xr.open_dataset(b / "runs" / name, engine="h5netcdf") as y:
+            xr.testing.assert_identical(x.drop_attrs(), y.drop_attrs())
+            assert x.attrs["config"] == y.attrs["config"]
 
 
 @pytest.fixture
@@ -23,6 +38,12 @@ def write_spec(tmp_path):
         path.write_text(yaml.safe_dump(data, sort_keys=False))
         return path
     return write
+
+
+@pytest.fixture
+def same_runs():
+    """Assert two sweep folders hold the same run files with the same data (``_same_runs``)."""
+    return _same_runs
 
 
 @pytest.fixture
