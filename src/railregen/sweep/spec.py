@@ -36,6 +36,7 @@ import hashlib
 import itertools
 import json
 import math
+import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -267,6 +268,100 @@ def check_axis_path(path: str, prefix: str = "sweep.axes") -> None:
         candidates = models
 
 
+_NUMBERS = {int, float}
+
+
+def _scalar_types(annotation) -> set:
+    """The scalar types an annotation admits (unions, ``Annotated``, ``Literal`` unwrapped);
+    ``object`` for anything else (a model, a mapping, ``Any``)."""
+    out, stack = set(), [annotation]
+    while stack:
+        a = stack.pop()
+        origin = typing.get_origin(a)
+        if origin is Annotated:
+            stack.append(typing.get_args(a)[0])
+        elif origin is Literal:
+            out.update(type(x) for x in typing.get_args(a))
+        elif a in (int, float, str, bool, type(None)):
+            out.add(a)
+        elif origin in (typing.Union, types.UnionType):
+            stack.extend(typing.get_args(a))
+        else:
+            out.add(object)
+    return out
+
+
+def numeric_axis(path: str) -> type | None:
+    """``float`` or ``int`` when the axis ``path`` is a numeric field and nothing else (a
+    number or None), else None (text, a preset name or mapping, or a path into a free
+    mapping). ``path`` must have passed :func:`check_axis_path`."""
+    candidates: list[type[BaseModel]] = [Scenario]
+    parts = path.split(".")
+    for part in parts[:-1]:
+        models = []
+        for m in candidates:
+            if part in m.model_fields:
+                models += _field_models(m.model_fields[part].annotation)[0]
+        if not models:
+            return None
+        candidates = models
+    types = set()
+    for m in candidates:
+        if parts[-1] in m.model_fields:
+            types |= _scalar_types(m.model_fields[parts[-1]].annotation)
+    types.discard(type(None))
+    if not types or not types <= _NUMBERS:
+        return None
+    return float if float in types else int
+
+
+def _coerce_numbers(path: str, vals: list, kind: type) -> list:
+    """Axis values of a numeric field as numbers: a numeric string (PyYAML's YAML 1.1 reads
+    ``2.0e2`` and ``1e-4`` as text) becomes the number it spells; other text is refused."""
+    out = []
+    for i, v in enumerate(vals):
+        if isinstance(v, str):
+            try:
+                v = float(v.strip())
+            except ValueError:
+                raise RailregenInputError(
+                    f"sweep.axes.{path}[{i}] = {v!r}: not a number ({path} is numeric)") \
+                    from None
+            if kind is int and v.is_integer():
+                v = int(v)
+        out.append(v)
+    return out
+
+
+def _check_values(path: str, vals: list) -> None:
+    """Refuse NaN values on the axis ``path``."""
+    for i, v in enumerate(vals):
+        if isinstance(v, float | np.floating) and math.isnan(v):
+            raise RailregenInputError(
+                f"sweep.axes.{path}[{i}] = nan: not a value (an axis needs numbers or names)")
+
+
+def _check_duplicates(spec: SweepSpec) -> None:
+    """Refuse an axis (or zip group) that holds one value (or combination) twice: it would be
+    the same point again. Values compare canonically (``200``, ``200.0``, ``2.0e2`` alike)."""
+    vals = spec.axis_values()
+    for group in _groups(spec):
+        seen: dict[str, int] = {}
+        for i in range(len(vals[group[0]])):
+            key = canonical_json([_normalise(vals[n][i]) for n in group])
+            j = seen.setdefault(key, i)
+            if j == i:
+                continue
+            if len(group) == 1:
+                v = vals[group[0]]
+                raise RailregenInputError(
+                    f"sweep.axes.{group[0]}: duplicate values {v[j]!r} at [{j}] and {v[i]!r} "
+                    f"at [{i}] (the same point twice; remove the repeat)")
+            raise RailregenInputError(
+                f"sweep.axes ({', '.join(group)} zipped): [{j}] and [{i}] are the same "
+                f"combination (the same point twice; remove the repeat)")
+
+
 def _default_of(name: str):
     f = Scenario.model_fields[name]
     return f.get_default(call_default_factory=True)
@@ -377,6 +472,10 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
                 f"{{start, stop, num}} / {{start, stop, step}}")
         if not vals:
             raise RailregenInputError(f"sweep.axes.{path}: empty (give at least one value)")
+        kind = numeric_axis(path)
+        if kind is not None:
+            vals = _coerce_numbers(path, vals, kind)
+        _check_values(path, vals)
         if path == "track":
             vals = [_resolve_track(v, base_dir) for v in vals]
         if path in FILE_FIELDS:
@@ -408,6 +507,7 @@ def sweep_from_dict(data, base_dir: Path | None = None) -> SweepSpec:
             raise RailregenInputError(
                 f"{where}: zipped axes need equal lengths, got "
                 + ", ".join(f"{n} {k}" for n, k in lengths.items()))
+    _check_duplicates(spec)
     n = grid_size(spec)
     if n > MAX_POINTS:
         raise RailregenInputError(f"sweep.axes: {n} grid points; allowed: at most {MAX_POINTS}")

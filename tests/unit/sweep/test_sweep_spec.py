@@ -84,3 +84,58 @@ def test_example_sweep_is_valid():
     pts = expand(spec)
     assert all(p.valid for p in pts)
     assert {p.scenario.primary_damper for p in pts} == {"linear", "psrd"}
+
+
+def _load_err(tmp_path, text: str) -> str:
+    path = tmp_path / "sweep.yaml"
+    path.write_text(text)
+    with pytest.raises(RailregenInputError) as exc:
+        load_sweep(path)
+    msg = str(exc.value)
+    assert "\n" not in msg
+    return msg
+
+
+@pytest.mark.parametrize(("axes", "expected"), [
+    # PyYAML (YAML 1.1) reads 2.0e2 as the string '2.0e2'
+    ("speed_kmh: [200, 200.0, 2.0e2]", "sweep.axes.speed_kmh: duplicate values 200 at [0] and "
+                                       "200.0 at [1]"),
+    ("speed_kmh: [200, 2.0e2]", "sweep.axes.speed_kmh: duplicate values 200 at [0] and 200.0 "
+                                "at [1]"),
+    ("primary_damper: [linear, psrd, linear]", "sweep.axes.primary_damper: duplicate values "
+                                               "'linear' at [0] and 'linear' at [2]"),
+    ("speed_kmh: [200, .nan]", "sweep.axes.speed_kmh[1] = nan: not a value"),
+    ("solver.rtol: [1.0e-4, nan]", "sweep.axes.solver.rtol[1] = nan: not a value"),
+    ("speed_kmh: [200, fast]", "sweep.axes.speed_kmh[1] = 'fast': not a number (speed_kmh is "
+                               "numeric)"),
+])
+def test_duplicate_nan_and_text_axis_values_are_spec_errors(tmp_path, axes, expected):
+    # before: 2.0e2 ran as a point of its own, NaN and 'fast' became invalid points
+    assert expected in _load_err(tmp_path, f"base: {{length: 100}}\naxes:\n  {axes}\n")
+
+
+def test_duplicate_combination_in_a_zip_group(tmp_path):
+    msg = _load_err(tmp_path, "axes:\n  speed_kmh: [300, 300, 300.0]\n  length: [100, 50, 100]\n"
+                              "zip: [[speed_kmh, length]]\n")
+    assert msg.startswith("sweep.axes (speed_kmh, length zipped): [0] and [2] are the same "
+                          "combination")
+    # a value may repeat on a zipped axis when the combinations differ
+    spec = sweep_from_dict({"axes": {"speed_kmh": [300, 300], "length": [100, 50]},
+                            "combine": "zip"})
+    assert len(expand(spec)) == 2
+
+
+def test_numeric_strings_on_numeric_axes_are_numbers(tmp_path):
+    # YAML 1.1 reads 1e-4 and 2.0e2 as text; they are the numbers they spell (one identity,
+    # one seed, one run with the spec that writes them as numbers)
+    path = tmp_path / "sweep.yaml"
+    path.write_text("base: {length: 100}\naxes:\n  solver.rtol: [1e-4, 1.0e-5]\n"
+                    "  speed_kmh: [2.0e2, '250']\n  seed: ['7']\n")
+    spec = load_sweep(path)
+    assert spec.axes == {"solver.rtol": [1e-4, 1e-5], "speed_kmh": [200.0, 250.0], "seed": [7]}
+    as_numbers = sweep_from_dict({"base": {"length": 100}, "axes": {
+        "solver.rtol": [1e-4, 1e-5], "speed_kmh": [200, 250], "seed": [7]}})
+    assert [(p.seed, p.run_hash) for p in expand(spec)] == \
+        [(p.seed, p.run_hash) for p in expand(as_numbers)]
+    text = sweep_from_dict({"base": {"length": 100}, "axes": {"track": ["fra-6", "fra-5"]}})
+    assert text.axes["track"] == ["fra-6", "fra-5"]  # text fields keep their text
