@@ -5,11 +5,17 @@ they return the run's summary and its Dataset encoded as NetCDF bytes (or its er
 process writes every file.
 So a remote Dask cluster needs no shared file system, and there is one writer per folder.
 
-Resume is by the files alone (:mod:`railregen.sweep.store`): a point whose ``runs/<hash>.json``
-and ``.nc`` exist is finished and skipped; one with ``runs/<hash>.error.json`` failed and is
-skipped unless ``retry_failed``. A failure of the infrastructure rather than of the run (a
-worker process killed, a lost Dask worker) writes nothing: the point stays ``pending`` and the
-next sweep runs it.
+Resume is by the files alone, each checked (:meth:`~railregen.sweep.store.RunStore.
+check_finished`): a point whose ``runs/<hash>.json`` parses and records the size and SHA-256
+of the ``.nc`` beside it is finished and skipped; a file that fails the check is reported (one
+line) and removed, and the run is computed again. A point with a readable
+``runs/<hash>.error.json`` failed and is skipped unless ``retry_failed``.
+
+A failure of the infrastructure rather than of the run (a worker process killed, a lost Dask
+worker: the future raises instead of returning) costs only that run, which is submitted once
+more (:data:`ATTEMPTS`). Lost a second time, it is recorded as failed (``error.json``,
+``error_type`` ``WorkerLost``; rerun with ``retry_failed``). A cancelled future (the executor
+shut down) writes nothing: the point stays ``pending`` and the next sweep runs it.
 """
 
 from __future__ import annotations
@@ -17,7 +23,8 @@ from __future__ import annotations
 import itertools
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, Executor, wait
+import traceback
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Executor, wait
 from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,6 +39,11 @@ from railregen.sweep.worker import execute_run
 TABLE_INTERVAL_S = 30.0
 """How often a running sweep refreshes ``kpis.parquet`` (it is always written at the end)."""
 
+ATTEMPTS = 2
+"""Submissions of a run whose worker is lost before the run is recorded as failed: one retry.
+(A Dask scheduler also reschedules the tasks of a lost worker itself, up to its
+``distributed.scheduler.allowed-failures``, before the future raises ``KilledWorker``.)"""
+
 
 @dataclass
 class SweepResult:
@@ -42,6 +54,8 @@ class SweepResult:
     executed: list[str] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
     lost: dict[str, str] = field(default_factory=dict)
+    retried: dict[str, str] = field(default_factory=dict)
+    distrusted: dict[str, str] = field(default_factory=dict)
 
     @property
     def counts(self) -> dict[str, int]:
@@ -53,6 +67,9 @@ class SweepResult:
                  if c.get(s, 0)]
         return (f"{len(self.table)} grid points: {', '.join(parts)}; ran {len(self.executed)}, "
                 f"skipped {len(self.skipped)} already on disk"
+                + (f"; {len(self.distrusted)} recomputed (files failed their check)"
+                   if self.distrusted else "")
+                + (f"; {len(self.retried)} retried after a lost worker" if self.retried else "")
                 + (f"; {len(self.lost)} lost to the executor" if self.lost else ""))
 
 
@@ -143,6 +160,13 @@ class _Bar:
         if self.enabled:
             self.progress.__exit__(*exc)
 
+    def note(self, message: str) -> None:
+        """One line on stderr (above the bar while it runs)."""
+        if self.enabled:
+            self.progress.console.print(message, markup=False, highlight=False)
+        else:
+            print(message, file=sys.stderr, flush=True)
+
     def update(self, done: int, failed: int, remaining: int) -> None:
         if self.enabled:
             self.progress.update(self.task, completed=done, failed=failed, remaining=remaining)
@@ -196,31 +220,45 @@ def _run(spec, points, store: RunStore, executor, workers, scheduler, retry_fail
     errors: dict[str, str] = {}
     todo: dict[str, SweepPoint] = {}
     skipped: list[str] = []
+    distrusted: dict[str, str] = {}
     for p in points:
         h = p.run_hash
         if not p.valid or h in todo or h in kpis or h in errors:
             continue
-        if store.is_finished(h):
-            kpis[h] = kpi_values(store.read_summary(h))
+        summary, why = store.check_finished(h)
+        if summary is not None:
+            kpis[h] = kpi_values(summary)
             skipped.append(h)
-        elif store.has_failed(h) and not retry_failed:
-            errors[h] = store.read_error(h).get("error", "")
+            continue
+        record, why_error = store.check_error(h)
+        for reason in (why, why_error):
+            if reason:
+                distrusted[h] = reason
+                print(f"warning: {reason}: computing the run again", file=sys.stderr,
+                      flush=True)
+        if record is not None and not retry_failed:
+            errors[h] = record["error"]
             skipped.append(h)
         else:
             todo[h] = p
-    result = SweepResult(store.out, None, skipped=skipped)
+    result = SweepResult(store.out, None, skipped=skipped, distrusted=distrusted)
     ctx = nullcontext(executor) if executor is not None else open_executor(workers, scheduler)
     failed = 0
     last_table = time.monotonic()
     running: dict = {}
+    attempts: dict[str, int] = {}
     try:
         with ctx as ex, _Bar(len(todo), len(skipped), progress) as bar:
             queue = iter(todo.items())
             window = _window(ex, len(todo))
 
+            def submit(h, p):
+                attempts[h] = attempts.get(h, 0) + 1
+                running[ex.submit(execute_run, p.config_json)] = h
+
             def fill():
                 for h, p in itertools.islice(queue, max(window - len(running), 0)):
-                    running[ex.submit(execute_run, p.config_json)] = h
+                    submit(h, p)
 
             fill()
             while running:
@@ -230,8 +268,24 @@ def _run(spec, points, store: RunStore, executor, workers, scheduler, retry_fail
                     try:
                         res = fut.result()
                     except Exception as exc:  # noqa: BLE001 - the executor, not the run, failed
-                        result.lost[h] = f"{type(exc).__name__}: {exc}".splitlines()[0]
-                        errors[h] = f"not run: {result.lost[h]}"
+                        reason = f"{type(exc).__name__}: {exc}".splitlines()[0]
+                        if not isinstance(exc, CancelledError) and attempts[h] < ATTEMPTS:
+                            result.retried[h] = reason
+                            bar.note(f"warning: point {todo[h].index} ({h}): {reason}; "
+                                     f"running it again")
+                            try:
+                                submit(h, todo[h])
+                                continue
+                            except Exception as again:  # noqa: BLE001 - executor unusable
+                                exc = CancelledError(f"cannot resubmit: {again}")
+                                reason = f"{reason}; {exc}".splitlines()[0]
+                        if isinstance(exc, CancelledError):
+                            result.lost[h] = reason
+                            errors[h] = f"not run: {reason}"
+                        else:
+                            res = _lost_twice(reason, exc)
+                            _record(store, todo[h], res, kpis, errors)
+                            result.executed.append(h)
                         failed += 1
                     else:
                         _record(store, todo[h], res, kpis, errors)
@@ -249,6 +303,14 @@ def _run(spec, points, store: RunStore, executor, workers, scheduler, retry_fail
         result.table = kpi_table(points, store, kpis, errors)
         store.write_table(result.table)
     return result
+
+
+def _lost_twice(reason: str, exc: BaseException) -> dict:
+    """The failed-run result of a run whose worker was lost on each of its :data:`ATTEMPTS`."""
+    return {"status": "failed", "error_type": "WorkerLost",
+            "error": f"worker lost on each of {ATTEMPTS} attempts, last: {reason}",
+            "traceback": "".join(traceback.format_exception(exc)),
+            "worker_wall_time_s": float("nan")}
 
 
 def _window(ex: Executor, n: int) -> int:

@@ -1,8 +1,10 @@
 """Executors for sweeps, all behind :class:`concurrent.futures.Executor`.
 
-- :func:`local_pool`: a :class:`~concurrent.futures.ProcessPoolExecutor` on the local cores
-  ("spawn" start method: a fresh interpreter per worker, safe beside threads; each worker
-  compiles the numba kernels that cannot be cached once, about 10 s);
+- :func:`local_pool`: a :class:`LocalPool` of worker processes on the local cores ("spawn"
+  start method: a fresh interpreter per worker, safe beside threads; each worker compiles the
+  numba kernels that cannot be cached once, about 10 s). A worker that dies costs only the
+  run it held (its future raises :class:`WorkerLost`) and is replaced; a worker whose sweep
+  process died exits (:func:`railregen.sweep.worker.watch_parent`);
 - :func:`dask_executor`: ``dask.distributed.Client(address).get_executor()`` for a running
   Dask scheduler (the workers need railregen installed, and a measured track file at the same
   path);
@@ -17,12 +19,15 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
+from collections import deque
 from collections.abc import Iterator
-from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures import CancelledError, Executor, Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 
 from railregen.errors import RailregenInputError
-from railregen.sweep.worker import pin_threads
+from railregen.sweep.worker import init_local_worker, pin_threads
 
 
 def local_cores() -> int:
@@ -46,13 +51,107 @@ class InProcessExecutor(Executor):
         return fut
 
 
-def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
-    """Process pool of ``workers`` (default: every local core), threads pinned per worker."""
+class WorkerLost(RuntimeError):
+    """The worker process that held a call died (killed, out of memory, crashed) before it
+    returned: a failure of the infrastructure, not of the call."""
+
+
+class LocalPool(Executor):
+    """``workers`` local processes, each running one call at a time.
+
+    Each worker is a one-process :class:`~concurrent.futures.ProcessPoolExecutor` (a *slot*),
+    and calls wait here until a slot is free. So when a worker dies only the call it held
+    fails, with :class:`WorkerLost`, and the slot starts a fresh process for the next call;
+    one shared pool would instead break as a whole and fail every call in it
+    (``BrokenProcessPool``). Workers are initialised by
+    :func:`~railregen.sweep.worker.init_local_worker` (threads pinned, and exit when this
+    process dies).
+    """
+
+    def __init__(self, workers: int):
+        self._max_workers = workers
+        self._slots: list[ProcessPoolExecutor | None] = [None] * workers
+        self._busy = [False] * workers
+        self._queue: deque = deque()
+        self._cond = threading.Condition()
+        self._shutdown = False
+        self._context = multiprocessing.get_context("spawn")
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        outer: Future = Future()
+        with self._cond:
+            if self._shutdown:
+                raise RuntimeError("cannot submit to a LocalPool after shutdown")
+            self._queue.append((outer, fn, args, kwargs))
+            self._dispatch()
+        return outer
+
+    def _dispatch(self) -> None:
+        """Hand queued calls to free slots (with ``self._cond`` held)."""
+        for i in range(self._max_workers):
+            while not self._busy[i] and self._queue:
+                outer, fn, args, kwargs = self._queue.popleft()
+                if not outer.set_running_or_notify_cancel():
+                    continue  # cancelled while it waited
+                if self._slots[i] is None:
+                    self._slots[i] = ProcessPoolExecutor(
+                        max_workers=1, mp_context=self._context,
+                        initializer=init_local_worker, initargs=(os.getpid(),))
+                self._busy[i] = True
+                try:
+                    inner = self._slots[i].submit(fn, *args, **kwargs)
+                except BaseException as exc:  # noqa: BLE001 - a broken or closed slot
+                    self._busy[i] = False
+                    self._retire(i)
+                    outer.set_exception(exc)
+                    continue
+                inner.add_done_callback(
+                    lambda f, i=i, outer=outer: self._finished(i, outer, f))
+        self._cond.notify_all()
+
+    def _retire(self, i: int) -> None:
+        pool, self._slots[i] = self._slots[i], None
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+
+    def _finished(self, i: int, outer: Future, inner: Future) -> None:
+        exc = None if inner.cancelled() else inner.exception()
+        with self._cond:
+            self._busy[i] = False
+            if isinstance(exc, BrokenProcessPool):
+                self._retire(i)
+                exc = WorkerLost(f"worker process died while running it ({exc})")
+            if not self._shutdown:
+                self._dispatch()
+            self._cond.notify_all()
+        if inner.cancelled():
+            outer.set_exception(CancelledError())  # outer is running: it cannot be cancelled
+        elif exc is not None:
+            outer.set_exception(exc)
+        else:
+            outer.set_result(inner.result())
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        with self._cond:
+            if cancel_futures:
+                while self._queue:
+                    self._queue.popleft()[0].cancel()
+            if wait:
+                self._cond.wait_for(lambda: not self._queue and not any(self._busy))
+            self._shutdown = True
+            slots, self._slots = self._slots, [None] * self._max_workers
+        for pool in slots:
+            if pool is not None:
+                pool.shutdown(wait=wait, cancel_futures=cancel_futures)
+
+
+def local_pool(workers: int | None = None) -> LocalPool:
+    """:class:`LocalPool` of ``workers`` (default: every local core), threads pinned per
+    worker."""
     n = local_cores() if workers is None else int(workers)
     if n < 1:
         raise RailregenInputError(f"workers = {workers}: a pool needs at least one")
-    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=pin_threads)
+    return LocalPool(n)
 
 
 def _pin_plugin():

@@ -5,16 +5,23 @@ Layout of ``DIR``::
     sweep.json              the expanded spec (axes, base, seeds) and railregen version
     kpis.parquet            one row per grid point (:data:`KPI_COLUMNS` after the axes)
     runs/<hash>.nc          a finished run's Dataset (written first)
-    runs/<hash>.json        its summary (written last: the marker that the run is finished)
+    runs/<hash>.json        its summary (written last), with the size and SHA-256 of the .nc
     runs/<hash>.error.json  a run whose simulation raised: error, traceback, configuration
 
 Every file is written atomically (temporary file in the same folder + rename), so a killed
 sweep leaves either the whole file or none; the temporary files of a process killed mid-write
 (``.NAME.*.tmp``) are removed when the next sweep opens the folder.
+
+Nothing on disk is trusted unchecked (:meth:`RunStore.check_finished`): a run is finished when
+its summary parses, names the run, and records the size and SHA-256 of a ``.nc`` that has
+them. A file that fails (truncated by a full disk or a copy, edited, written by a version
+before these checks, a ``.nc`` without its summary) is removed with a one-line reason and the
+run is computed again; an unreadable error record likewise.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -140,17 +147,53 @@ class RunStore:
     def error_path(self, h: str) -> Path:
         return self.runs / f"{h}.error.json"
 
-    def is_finished(self, h: str) -> bool:
-        return self.summary_path(h).is_file() and self.result_path(h).is_file()
-
     def has_failed(self, h: str) -> bool:
         return self.error_path(h).is_file()
 
     def read_summary(self, h: str) -> dict:
         return json.loads(self.summary_path(h).read_text())
 
-    def read_error(self, h: str) -> dict:
-        return json.loads(self.error_path(h).read_text())
+    def check_finished(self, h: str) -> tuple[dict | None, str | None]:
+        """The summary of run ``h`` when its files are complete, else why not.
+
+        Returns ``(summary, None)`` for a finished run; ``(None, None)`` when there is no
+        file of it; ``(None, reason)`` when there is one but it cannot be trusted (a one-line
+        reason naming the file): those files are removed, so the run is computed again.
+        """
+        js, nc = self.summary_path(h), self.result_path(h)
+        if not js.is_file():
+            if nc.is_file():
+                nc.unlink(missing_ok=True)
+                return None, f"{RUNS}/{nc.name}: no summary beside it (stopped mid-run)"
+            return None, None
+        summary, reason = _read_json(js)
+        if reason is None:
+            reason = _check_result(summary, h, nc)
+        if reason is None:
+            try:
+                kpi_values(summary)
+            except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError) as exc:
+                reason = (f"{RUNS}/{js.name}: not a complete run summary ({type(exc).__name__}"
+                          f": {exc})").splitlines()[0]
+        if reason is None:
+            return summary, None
+        js.unlink(missing_ok=True)
+        nc.unlink(missing_ok=True)
+        return None, reason
+
+    def check_error(self, h: str) -> tuple[dict | None, str | None]:
+        """The error record of a failed run ``h``, ``(None, None)`` when there is none, or
+        ``(None, reason)`` when it cannot be read (it is removed: the run is rerun)."""
+        path = self.error_path(h)
+        if not path.is_file():
+            return None, None
+        record, reason = _read_json(path)
+        if reason is None and not isinstance(record.get("error"), str):
+            reason = f"{RUNS}/{path.name}: no error message in it"
+        if reason is None:
+            return record, None
+        path.unlink(missing_ok=True)
+        return None, reason
 
     # ---- writing
     def open(self) -> RunStore:
@@ -179,8 +222,12 @@ class RunStore:
 
     def write_result(self, h: str, netcdf: bytes, summary: dict) -> None:
         """The NetCDF bytes first (:func:`railregen.sweep.worker.execute_run` encodes them),
-        then the summary: a summary file means the run is complete."""
+        then the summary with the size and SHA-256 of those bytes (``sweep.result_file``):
+        the record :meth:`check_finished` verifies before a resume uses the run."""
         atomic_write(self.result_path(h), lambda fh: fh.write(netcdf), binary=True)
+        record = {"name": self.result_path(h).name, "bytes": len(netcdf),
+                  "sha256": hashlib.sha256(netcdf).hexdigest()}
+        summary = {**summary, "sweep": {**summary.get("sweep", {}), "result_file": record}}
         write_json(summary, self.summary_path(h))
         self.error_path(h).unlink(missing_ok=True)
 
@@ -194,6 +241,47 @@ class RunStore:
 
     def write_spec(self, record: dict) -> Path:
         return write_json(record, self.out / SPEC_FILE)
+
+
+def _read_json(path: Path) -> tuple[dict | None, str | None]:
+    """A JSON object from ``path``, or a one-line reason it is not one."""
+    try:
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return None, f"{RUNS}/{path.name}: truncated or not JSON ({why})"
+    if not isinstance(data, dict):
+        return None, f"{RUNS}/{path.name}: not a JSON object"
+    return data, None
+
+
+def _file_sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _check_result(summary: dict, h: str, nc: Path) -> str | None:
+    """Why the run summary ``summary`` and its ``nc`` are not a finished run ``h``, or None."""
+    name = f"{RUNS}/{h}.json"
+    info = summary.get("sweep")
+    record = info.get("result_file") if isinstance(info, dict) else None
+    if not isinstance(record, dict) or not {"bytes", "sha256"} <= set(record):
+        return f"{name}: no record of its .nc's size and checksum (an older railregen's run)"
+    if info.get("run") != h:
+        return f"{name}: records run {info.get('run')!r}, not {h}"
+    try:
+        size = nc.stat().st_size
+    except OSError:
+        return f"{RUNS}/{nc.name}: missing (its summary is there)"
+    if size != record["bytes"]:
+        return (f"{RUNS}/{nc.name}: {size} bytes, its summary records {record['bytes']} "
+                f"(truncated or replaced)")
+    if _file_sha256(nc) != record["sha256"]:
+        return f"{RUNS}/{nc.name}: content differs from the SHA-256 its summary records"
+    return None
 
 
 def read_table(out: Path):

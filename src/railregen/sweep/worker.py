@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 import traceback
 
@@ -19,6 +20,9 @@ WARM_UP_SCENARIO = {"length": 25.0, "run_in": 0.0, "speed_kmh": 200.0}
 """A run of about 0.5 s simulated that compiles the solver's numba kernels which cannot be
 cached (they take functions as arguments: about 10 s once per process), so that no sweep run's
 ``wall_time_s`` includes the compilation."""
+
+PARENT_POLL_S = 0.5
+"""How often a local pool worker checks that the sweep process that started it still lives."""
 
 _pinned = False
 _warm = False
@@ -48,6 +52,31 @@ def pin_threads() -> None:
     except ImportError:  # pragma: no cover - threadpoolctl is a dependency
         pass
     _pinned = True
+
+
+def watch_parent(parent_pid: int, interval: float = PARENT_POLL_S) -> None:
+    """Exit this process soon after ``parent_pid`` (the sweep process) has died.
+
+    A daemon thread compares :func:`os.getppid` with ``parent_pid`` every ``interval``
+    seconds: when the parent dies the worker is re-parented (to init or a subreaper) and exits
+    at once (``os._exit``, status 70), its run abandoned. Portable, and independent of the
+    thread that started the worker (Linux's ``PR_SET_PDEATHSIG`` follows the parent *thread*).
+    The thread needs the GIL, which the compiled integrator holds for one chunk of
+    simulated time (``railregen.vehicle.run.CHUNK_S``): an orphan exits within a chunk's
+    wall time plus ``interval``.
+    """
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(interval)
+        os._exit(70)
+
+    threading.Thread(target=watch, name="railregen-watch-parent", daemon=True).start()
+
+
+def init_local_worker(parent_pid: int) -> None:
+    """Initializer of a local pool worker: :func:`pin_threads`, then :func:`watch_parent`."""
+    pin_threads()
+    watch_parent(parent_pid)
 
 
 def warm_up() -> None:

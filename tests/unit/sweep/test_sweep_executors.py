@@ -137,6 +137,7 @@ def test_dask_cli_cluster_survives_a_killed_worker(spec, agrees, cli_cluster, tm
     result = run_sweep(spec, tmp_path, scheduler=address, progress=False)
     killer.join()
     assert killed, "no worker was busy"
+    assert len(result.retried) <= 1  # the scheduler reschedules; the engine retries at most once
     agrees(tmp_path, result)
 
 
