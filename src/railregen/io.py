@@ -67,7 +67,10 @@ def _local_write_lock():
     known``) and costs a scheduler round trip for a path. Our Datasets are in memory (numpy,
     no dask arrays), so nothing is computed in parallel while writing and no lock across
     processes is needed: the synchronous scheduler, for the duration of the write, gives the
-    lock of one process. Without dask installed there is nothing to choose.
+    lock of one process. Without dask imported there is nothing to choose (a Dask worker has
+    imported it). ``dask.config.set`` is process-wide: while the write runs, another thread of
+    the same worker that computes a dask graph would run it synchronously too (railregen's
+    sweep tasks compute none).
     """
     if "dask" not in sys.modules:
         yield
