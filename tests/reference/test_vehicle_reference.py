@@ -26,8 +26,8 @@ def _with_rails(args, r, rd, dt, ramp):
     return (*args[:12], r, rd, dt, ramp, *args[16:])
 
 
-def test_structured_jacobian_matches_dense_finite_differences():
-    from railregen.solver.integrators import _jacobian
+def test_structured_jacobian_matches_dense_finite_differences(structured_jacobian_check):
+    """Each Jacobian within the error of its finite differences (tests/conftest.py)."""
     from railregen.vehicle.vertical import vertical_jacobian
 
     for primary in ("linear", "bilinear"):
@@ -37,17 +37,8 @@ def test_structured_jacobian_matches_dense_finite_differences():
         rng = np.random.default_rng(0)
         z[:NDOF] += rng.normal(0, 1e-4, NDOF)
         z[NDOF:2 * NDOF] += rng.normal(0, 2e-2, NDOF)
-        n = z.size
-        ny = output_layout(12)["_total"][1]
-        f0, y = np.empty(n), np.empty(ny)
-        vertical_eval(0.5, z, sysd["args"], f0, y)
-        atol = sysd["atol_scale"] * 1e-4
-        dense, structured = np.zeros((n, n)), np.zeros((n, n))
-        stats = np.zeros(6, dtype=np.int64)
-        _jacobian(vertical_eval, 0.5, z, sysd["args"], f0, atol, dense, y.copy(), stats)
-        vertical_jacobian(vertical_eval, 0.5, z, sysd["args"], f0, atol, structured, y.copy(),
-                          stats)
-        assert np.max(np.abs(dense - structured)) < 1e-5 * np.max(np.abs(dense))
+        structured_jacobian_check(vertical_eval, vertical_jacobian, sysd, z, NDOF,
+                                  output_layout(12)["_total"][1])
 
 
 def test_static_equilibrium_is_exact():

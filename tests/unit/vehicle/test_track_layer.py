@@ -179,9 +179,9 @@ def test_p2_resonance_and_mode_names(preset):
     assert rows["carbody bounce"] == pytest.approx(rigid["carbody bounce"], rel=1e-3)
 
 
-def test_structured_jacobian_with_the_track_layer_matches_dense_finite_differences():
-    from railregen.solver.integrators import _jacobian
-
+def test_structured_jacobian_with_the_track_layer_matches_dense_finite_differences(
+        structured_jacobian_check):
+    """Each Jacobian within the error of its finite differences (tests/conftest.py)."""
     sysd = build_system(scenario_from_dict({"primary_damper": "bilinear", "length": 100,
                                             "run_in": 20, "track_model": "ballasted"}))
     nq = sysd["geometry"].n_q
@@ -189,17 +189,8 @@ def test_structured_jacobian_with_the_track_layer_matches_dense_finite_differenc
     rng = np.random.default_rng(1)
     z[:nq] += rng.normal(0, 1e-5, nq)
     z[nq:2 * nq] += rng.normal(0, 2e-2, nq)
-    n = z.size
-    y = np.empty(output_layout(12, 8)["_total"][1])
-    f0 = np.empty(n)
-    vertical_eval(0.5, z, sysd["args"], f0, y)
-    atol = sysd["atol_scale"] * 1e-4
-    dense, structured = np.zeros((n, n)), np.zeros((n, n))
-    stats = np.zeros(6, dtype=np.int64)
-    _jacobian(vertical_eval, 0.5, z, sysd["args"], f0, atol, dense, y.copy(), stats)
-    vertical_jacobian(vertical_eval, 0.5, z, sysd["args"], f0, atol, structured, y.copy(),
-                      stats)
-    assert np.max(np.abs(dense - structured)) < 1e-5 * np.max(np.abs(dense))
+    structured_jacobian_check(vertical_eval, vertical_jacobian, sysd, z, nq,
+                              output_layout(12, 8)["_total"][1])
 
 
 def test_rigid_default_is_unchanged():
