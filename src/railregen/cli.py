@@ -2,19 +2,46 @@
 
 from __future__ import annotations
 
-import json
+import os
+import signal
 import sys
 from pathlib import Path
-from typing import Annotated
 
-import numpy as np
-import typer
 
-from railregen import __version__
-from railregen.errors import RailregenInputError
+def _interrupted_at_start(signum, frame):  # pragma: no cover - exercised by a subprocess test
+    os.write(2, b"interrupted; nothing written\n")
+    os._exit(130)
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
-                  help="railregen: regenerative railway suspensions.")
+
+# Ctrl-C while the console script imports numpy, numba and scipy (about 2 s): one line, no
+# traceback. Only for the `railregen` script; RailregenTyper.__call__ restores the default.
+if Path(sys.argv[0]).name == "railregen" and \
+        signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+    signal.signal(signal.SIGINT, _interrupted_at_start)
+
+import json  # noqa: E402
+from typing import Annotated  # noqa: E402
+
+import numpy as np  # noqa: E402
+import typer  # noqa: E402
+
+from railregen import __version__  # noqa: E402
+from railregen.clitools import OverwriteOpt, guarded  # noqa: E402
+from railregen.errors import RailregenInputError  # noqa: E402
+
+
+class RailregenTyper(typer.Typer):
+    """The app; Ctrl-C from here on is a KeyboardInterrupt, handled by each command's
+    :func:`~railregen.clitools.guarded` (one line, exit 130)."""
+
+    def __call__(self, *args, **kwargs):
+        if signal.getsignal(signal.SIGINT) is _interrupted_at_start:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        return super().__call__(*args, **kwargs)
+
+
+app = RailregenTyper(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                     help="railregen: regenerative railway suspensions.")
 
 
 def _fail(exc: Exception) -> None:
@@ -22,8 +49,16 @@ def _fail(exc: Exception) -> None:
     raise typer.Exit(2)
 
 
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"railregen {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def main() -> None:
+def main(version: Annotated[bool, typer.Option(
+        "--version", is_eager=True, callback=_print_version,
+        help="print the railregen version and exit")] = False) -> None:
     """railregen: simulate hydraulic-electric regenerative dampers of railway vehicles."""
 
 
@@ -115,8 +150,11 @@ def build_rig_config(damper: str, config: Path | None, frequency: float, amplitu
     return rig_config_from_dict(cfg)
 
 
-def run_rig_to_dir(cfg, out: Path, quiet: bool = False) -> dict:
-    """Simulate, write summary.json, rig.nc and plots into ``out``; return the summary."""
+def run_rig_to_dir(cfg, out: Path, quiet: bool = False, shown: Path | None = None) -> dict:
+    """Simulate, write summary.json, rig.nc and plots into ``out``; return the summary.
+
+    ``shown`` is the folder named in the printed line (default ``out``; the command writes into
+    a staging folder that is renamed to ``shown`` afterwards)."""
     from railregen.io import write_json, write_netcdf
     from railregen.report.plots import rig_figures
     from railregen.rig import rig_summary, simulate_rig
@@ -133,7 +171,7 @@ def run_rig_to_dir(cfg, out: Path, quiet: bool = False) -> dict:
             f"{summary['mean_input_power_W']:.2f} W, mean output "
             f"{summary['mean_output_power_W']:.2f} W, efficiency "
             f"{100 * summary['efficiency']:.2f} %, energy balance error "
-            f"{summary['energy_balance_error']:.1e}  -> {out}")
+            f"{summary['energy_balance_error']:.1e}  -> {shown or out}")
     return summary
 
 
@@ -141,45 +179,59 @@ def run_rig_to_dir(cfg, out: Path, quiet: bool = False) -> dict:
 def rig(
     damper: Annotated[str, typer.Option(help="preset: linear, bilinear, psrd, herd, "
                                               "herd-secondary")] = "herd",
-    config: Annotated[Path | None, typer.Option(help="custom damper YAML file")] = None,
+    config: Annotated[Path | None, typer.Option(
+        help="custom damper YAML file", show_default="none: the --damper preset")] = None,
     frequency: Annotated[float, typer.Option(help="sine frequency (Hz)")] = 1.0,
     amplitude: Annotated[float, typer.Option(help="sine amplitude (m), at most half the "
                                                   "stroke")] = 0.02,
     cycles: Annotated[int, typer.Option(help="number of sine cycles")] = 10,
-    load_resistance: Annotated[float | None, typer.Option(help="external load (ohm)")] = None,
+    load_resistance: Annotated[float | None, typer.Option(
+        help="external load (ohm)", show_default="the preset's")] = None,
     multisine: Annotated[str | None, typer.Option(
-        help="sum of sines A_M:F_HZ[:PHASE_RAD],... (seed 001 X(t))")] = None,
+        help="sum of sines A_M:F_HZ[:PHASE_RAD],... (seed 001 X(t))",
+        show_default="none: a sine")] = None,
     duration: Annotated[float, typer.Option(help="duration of a multisine run (s)")] = 10.0,
     displacement_file: Annotated[Path | None, typer.Option(
-        help="CSV with time_s and displacement_m (or displacement_mm)")] = None,
+        help="CSV with time_s and displacement_m (or displacement_mm)",
+        show_default="none")] = None,
     transient: Annotated[float | None, typer.Option(
-        help="start-up excluded from statistics: cycles (sine) or seconds")] = None,
+        help="start-up excluded from statistics: cycles (sine) or seconds",
+        show_default="the excitation's")] = None,
     compressible: Annotated[bool, typer.Option(help="oil compressibility in the chambers")] =
         False,
     method: Annotated[str, typer.Option(help="fast (compiled TR-BDF2) or reference "
                                              "(scipy Radau)")] = "fast",
     rtol: Annotated[float, typer.Option(help="relative tolerance")] = 1e-4,
-    sample_rate: Annotated[float | None, typer.Option(help="output sampling (Hz)")] = None,
+    sample_rate: Annotated[float | None, typer.Option(
+        help="output sampling (Hz)", show_default="from the excitation")] = None,
     sweep_load: Annotated[str | None, typer.Option(
-        help="sweep the load resistance START:STOP:N (ohm)")] = None,
+        help="sweep the load resistance START:STOP:N (ohm)", show_default="none")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("rig-output"),
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """Drive one damper on a virtual test rig; write summary.json, rig.nc and plots."""
-    try:
+    from railregen.io import check_output_folder, staged_output
+    from railregen.rig import _motion
+
+    with guarded():
         cfg = build_rig_config(damper, config, frequency, amplitude, cycles, load_resistance,
                                multisine, duration, displacement_file, transient, compressible,
                                method, rtol, sample_rate)
         resistances = parse_sweep(sweep_load) if sweep_load is not None else None
-        if resistances is None:
-            run_rig_to_dir(cfg, out)
-        else:
-            run_load_sweep(cfg, resistances, out)
-    except RailregenInputError as exc:
-        _fail(exc)
+        _motion(cfg)  # the motion's checks (stroke, transient): inputs before the output path
+        check_output_folder(out, overwrite=overwrite)
+        with staged_output(out) as stage:
+            if resistances is None:
+                run_rig_to_dir(cfg, stage, shown=out)
+            else:
+                run_load_sweep(cfg, resistances, stage, shown=out)
 
 
-def run_load_sweep(cfg, resistances, out: Path, progress: bool = True):
-    """Load-resistance sweep with a progress bar; writes load_sweep.{nc,json,png}."""
+def run_load_sweep(cfg, resistances, out: Path, progress: bool = True,
+                   shown: Path | None = None):
+    """Load-resistance sweep with a progress bar; writes load_sweep.{nc,json,png}.
+
+    ``shown``: the folder named in the printed line (default ``out``)."""
     from rich.progress import Progress
 
     from railregen.io import write_json, write_netcdf
@@ -201,20 +253,44 @@ def run_load_sweep(cfg, resistances, out: Path, progress: bool = True):
     load_sweep_figure(sweep, out, title=cfg.damper.name)
     if progress:
         typer.echo(f"{cfg.damper.name}: most power {table['mean_output_power_W'][best]:.2f} W "
-                   f"at {table['load_resistance_ohm'][best]:.3g} ohm  -> {out}")
+                   f"at {table['load_resistance_ohm'][best]:.3g} ohm  -> {shown or out}")
     return sweep
 
 
-ScenarioArg = Annotated[Path | None, typer.Argument(help="scenario YAML (optional)")]
-VehicleOpt = Annotated[str | None, typer.Option(help="vehicle preset or YAML (crh380a)")]
-DamperOpt = Annotated[str | None, typer.Option(help="primary damper preset or YAML")]
-SecondaryOpt = Annotated[str | None, typer.Option(help="secondary damper")]
-SpeedOpt = Annotated[float | None, typer.Option(help="speed (km/h)")]
-TrackOpt = Annotated[str | None, typer.Option(
-    help="irregularity spectrum name (china-hsr, fra-1..fra-6, german-low, german-high) or a "
-         "measured irregularity CSV (distance and left/right_vertical columns with units, "
-         "e.g. distance_m,left_vertical_mm,right_vertical_mm)")]
-LoadOpt = Annotated[str | None, typer.Option(help="tare, seated, laden or crush")]
+SCENARIO_DEFAULTS = {
+    "vehicle": "crh380a", "primary_damper": "linear", "secondary_damper": "linear-secondary",
+    "speed_kmh": 350.0, "track": "china-hsr", "length": 2000.0, "seed": 1, "load": None,
+    "outputs": "standard", "track_model": "rigid", "model": "vertical", "curve": "straight",
+    "creep_law": "shen-hedrick-elkins", "friction": 0.3, "speed_profile": None,
+    "wheel_profile": "s1002", "rail_profile": "60e1", "rail_inclination": "1/40",
+}
+"""Defaults of the :class:`~railregen.config.scenario.Scenario` fields behind the options of
+``run`` and ``predict``, for ``--help`` (the options default to None so that a scenario file's
+values hold; a test checks this table against the model)."""
+
+
+def _shown(field: str) -> str:
+    """``--help`` default of an option that overrides a scenario field."""
+    value = SCENARIO_DEFAULTS[field]
+    return ("none" if value is None else f"{value:g}" if isinstance(value, float)
+            else str(value)) + ", or the scenario file's"
+
+
+def _opt(field: str, help: str, **kw):
+    return typer.Option(help=help, show_default=_shown(field), **kw)
+
+
+ScenarioArg = Annotated[Path | None, typer.Argument(help="scenario YAML (optional)",
+                                                    show_default=False)]
+VehicleOpt = Annotated[str | None, _opt("vehicle", "vehicle preset or YAML")]
+DamperOpt = Annotated[str | None, _opt("primary_damper", "primary damper preset or YAML")]
+SecondaryOpt = Annotated[str | None, _opt("secondary_damper", "secondary damper")]
+SpeedOpt = Annotated[float | None, _opt("speed_kmh", "speed (km/h)")]
+TrackOpt = Annotated[str | None, _opt(
+    "track", "irregularity spectrum name (china-hsr, fra-1..fra-6, german-low, german-high) or "
+    "a measured irregularity CSV (distance and left/right_vertical columns with units, "
+    "e.g. distance_m,left_vertical_mm,right_vertical_mm)")]
+LoadOpt = Annotated[str | None, _opt("load", "tare, seated, laden or crush")]
 
 
 def scenario_from_options(scenario: Path | None, **options):
@@ -238,46 +314,49 @@ def run(
     secondary_damper: SecondaryOpt = None,
     speed: SpeedOpt = None,
     track: TrackOpt = None,
-    length: Annotated[float | None, typer.Option(help="evaluated track length (m)")] = None,
-    seed: Annotated[int | None, typer.Option(help="irregularity seed")] = None,
+    length: Annotated[float | None, _opt("length", "evaluated track length (m)")] = None,
+    seed: Annotated[int | None, _opt("seed", "irregularity seed")] = None,
     load: LoadOpt = None,
     compare: Annotated[str | None, typer.Option(
-        help="also run this primary damper on the same track (e.g. linear)")] = None,
-    outputs: Annotated[str | None, typer.Option(
-        help="damper channels kept in results.nc: standard (those the summary and report "
-             "use) or full (all 28 and every loss energy)")] = None,
-    track_model: Annotated[str | None, typer.Option(
-        help="rigid (default), a lumped track layer under each wheel (ballasted, slab) or a "
-             "track-layer YAML")] = None,
-    model: Annotated[str | None, typer.Option(
-        help="vertical (17 DoF, default) or full (3-D with wheel-rail contact)")] = None,
-    curve: Annotated[str | None, typer.Option(
-        help="full model: designed track c1..c6 (seed 001 Table 5), straight (default) or a "
-             "track-geometry YAML of segments")] = None,
-    creep_law: Annotated[str | None, typer.Option(
-        help="full model: kalker-linear, shen-hedrick-elkins (default), fastsim or polach")
+        help="also run this primary damper on the same track (e.g. linear)",
+        show_default="none")] = None,
+    outputs: Annotated[str | None, _opt(
+        "outputs", "damper channels kept in results.nc: standard (those the summary and report "
+        "use) or full (all 28 and every loss energy)")] = None,
+    track_model: Annotated[str | None, _opt(
+        "track_model", "rigid, a lumped track layer under each wheel (ballasted, slab) or a "
+        "track-layer YAML")] = None,
+    model: Annotated[str | None, _opt(
+        "model", "vertical (17 DoF) or full (3-D with wheel-rail contact)")] = None,
+    curve: Annotated[str | None, _opt(
+        "curve", "full model: designed track c1..c6 (seed 001 Table 5), straight or a "
+        "track-geometry YAML of segments")] = None,
+    creep_law: Annotated[str | None, _opt(
+        "creep_law", "full model: kalker-linear, shen-hedrick-elkins, fastsim or polach")
     ] = None,
-    friction: Annotated[float | None, typer.Option(
-        help="full model: wheel-rail friction coefficient (default 0.3)")] = None,
-    speed_profile: Annotated[str | None, typer.Option(
-        help="speed profile instead of the constant --speed: seed002 (25 -> 350 km/h over "
-             "5 km), seed002-300-350, or a CSV 'distance [m], speed [km/h]'")] = None,
-    wheel_profile: Annotated[str | None, typer.Option(
-        help="full model: s1002 (default) or a wheel profile file (two columns y z in mm, "
-             "or SIMPACK-like .prw)")] = None,
-    rail_profile: Annotated[str | None, typer.Option(
-        help="full model: 60e1 (default) or a rail profile file (two columns, or .prr)")
+    friction: Annotated[float | None, _opt(
+        "friction", "full model: wheel-rail friction coefficient")] = None,
+    speed_profile: Annotated[str | None, _opt(
+        "speed_profile", "speed profile instead of the constant --speed: seed002 (25 -> 350 "
+        "km/h over 5 km), seed002-300-350, or a CSV 'distance [m], speed [km/h]'")] = None,
+    wheel_profile: Annotated[str | None, _opt(
+        "wheel_profile", "full model: s1002 or a wheel profile file (two columns y z in mm, "
+        "or SIMPACK-like .prw)")] = None,
+    rail_profile: Annotated[str | None, _opt(
+        "rail_profile", "full model: 60e1 or a rail profile file (two columns, or .prr)")
     ] = None,
-    rail_inclination: Annotated[str | None, typer.Option(
-        help="full model: rail inclination 1/40 (default), 1/20, 0 or a tangent")] = None,
+    rail_inclination: Annotated[str | None, _opt(
+        "rail_inclination", "full model: rail inclination 1/40, 1/20, 0 or a tangent")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("run-output"),
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """Run the vehicle (vertical, or --model full) on a track; write summary.json, results.nc,
     spectra.nc, plots, report."""
     from railregen.config.damper import load_damper
+    from railregen.io import check_output_folder, staged_output
     from railregen.vehicle.report import run_to_dir
 
-    try:
+    with guarded():
         sc = scenario_from_options(scenario, vehicle=vehicle, primary_damper=damper,
                                    secondary_damper=secondary_damper, speed_kmh=speed,
                                    track=track, length=length, seed=seed, load=load,
@@ -288,9 +367,9 @@ def run(
                                    rail_inclination=rail_inclination)
         if compare is not None:
             load_damper(compare)
-        s = run_to_dir(sc, out, compare)
-    except RailregenInputError as exc:
-        _fail(exc)
+        check_output_folder(out, overwrite=overwrite)
+        with staged_output(out) as stage:
+            s = run_to_dir(sc, stage, compare)
     prim = s["dampers"][0]
     typer.echo(f"carbody RMS {s['carbody_rms_acceleration_z_m_s2']:.3f} m/s2, primary damper "
                f"{prim['mean_input_power_W']:.2f} W in / {prim['mean_output_power_W']:.2f} W out,"
@@ -309,26 +388,27 @@ def predict(
     damper: DamperOpt = None,
     secondary_damper: SecondaryOpt = None,
     speed: SpeedOpt = None,
-    track: Annotated[str | None, typer.Option(
-        help="irregularity spectrum name (china-hsr, fra-1..fra-6, german-low, german-high); "
-             "a measured file has no PSD and is refused")] = None,
+    track: Annotated[str | None, _opt(
+        "track", "irregularity spectrum name (china-hsr, fra-1..fra-6, german-low, "
+        "german-high); a measured file has no PSD and is refused")] = None,
     load: LoadOpt = None,
     out: Annotated[Path | None, typer.Option(
-        help="also write DIR/prediction.json")] = None,
+        help="also write DIR/prediction.json", show_default="none")] = None,
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """Frequency-domain prediction (FRF x track PSD, about a second): per-damper RMS velocity and
     mean power, carbody and bogie RMS accelerations. Regenerative dampers enter via their
     equivalent linear coefficient."""
-    from railregen.io import write_json
+    from railregen.io import check_output_folder, staged_output, write_json
     from railregen.vehicle.frequency_domain import prediction_summary
 
-    try:
+    with guarded():
         sc = scenario_from_options(scenario, vehicle=vehicle, primary_damper=damper,
                                    secondary_damper=secondary_damper, speed_kmh=speed,
                                    track=track, load=load)
+        if out is not None:
+            check_output_folder(out, overwrite=overwrite)
         p = prediction_summary(sc)
-    except RailregenInputError as exc:
-        _fail(exc)
     lines = [f"{sc.speed_kmh:g} km/h on {sc.track}, frequency domain", "",
              f"{'damper':30s} {'c_eq (N s/m)':>13s} {'RMS v (m/s)':>12s} {'mean P (W)':>11s}"]
     lines += [f"{d['name']:30s} {d['equivalent_damping_N_s_m']:13.0f} "
@@ -336,8 +416,9 @@ def predict(
     lines += ["", "RMS vertical acceleration (m/s2): " + ", ".join(
         f"{k} {v:.4f}" for k, v in p["rms_acceleration_z_m_s2"].items()), "", p["note"]]
     if out is not None:
-        path = write_json(p, Path(out) / "prediction.json")
-        lines.append(f"-> {path}")
+        with guarded(), staged_output(out) as stage:
+            write_json(p, stage / "prediction.json")
+        lines.append(f"-> {Path(out) / 'prediction.json'}")
     typer.echo("\n".join(lines))
 
 
@@ -346,32 +427,35 @@ def modes(
     vehicle: Annotated[str, typer.Option(help="vehicle preset or YAML")] = "crh380a",
     damper: Annotated[str, typer.Option(help="primary damper")] = "linear",
     secondary_damper: Annotated[str, typer.Option(help="secondary damper")] = "linear-secondary",
-    load: Annotated[str | None, typer.Option(help="tare, seated, laden or crush")] = None,
+    load: Annotated[str | None, typer.Option(help="tare, seated, laden or crush",
+                                             show_default="none (the vehicle's own)")] = None,
 ) -> None:
     """Natural frequencies, damping ratios and names of the linearised vehicle's modes."""
     from railregen.config.scenario import scenario_from_dict
     from railregen.vehicle.modes import vehicle_modes
 
-    try:
+    with guarded():
         sc = scenario_from_dict({"vehicle": vehicle, "primary_damper": damper,
                                  "secondary_damper": secondary_damper, "load": load})
         typer.echo(vehicle_modes(sc).to_text())
-    except RailregenInputError as exc:
-        _fail(exc)
 
 
 @app.command()
 def demo(out: Annotated[Path, typer.Option(help="output directory")] = Path("demo-output"),
          length: Annotated[float, typer.Option(help="evaluated track length [m]")] = 2000.0,
          ) -> None:
-    """The main job: CRH380A at 350 km/h, PSRD vs linear primary dampers, plus the damper rig."""
-    from railregen.demo import run_demo
+    """The main job: CRH380A at 350 km/h, PSRD vs linear primary dampers, plus the damper rig.
 
-    try:
-        path = run_demo(out, length=length)
-    except RailregenInputError as exc:
-        _fail(exc)
-    typer.echo(f"report: {path}")
+    An earlier demo in --out is replaced (only a folder of railregen output files)."""
+    from railregen.demo import demo_scenario, run_demo
+    from railregen.io import check_output_folder, staged_output
+
+    with guarded():
+        demo_scenario(length)
+        check_output_folder(out, overwrite=True)
+        with staged_output(out) as stage:
+            run_demo(stage, length=length)
+    typer.echo(f"report: {Path(out) / 'report.html'}")
 
 
 def _register_optional() -> None:

@@ -1,11 +1,16 @@
-"""Atomic file writers (temporary file + rename: an interrupted run leaves no partial file)."""
+"""Atomic file writers (temporary file + rename: an interrupted run leaves no partial file) and
+output folders (checked before any compute, staged in a temporary sibling, renamed when whole)."""
 
 from __future__ import annotations
 
 import json
 import math
 import os
+import shutil
+import signal
 import tempfile
+import threading
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 import xarray as xr
@@ -58,3 +63,128 @@ def write_json(data: dict, path: Path) -> Path:
 def write_netcdf(ds: xr.Dataset, path: Path) -> Path:
     """Write a Dataset to NetCDF (h5netcdf engine) atomically."""
     return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
+
+
+# ----------------------------------------------------------------------------------------------
+# Output folders: checked before any compute, written whole or not at all
+# ----------------------------------------------------------------------------------------------
+
+OUTPUT_SUFFIXES = (".json", ".nc", ".png", ".html", ".csv", ".parquet", ".txt")
+"""Suffixes of the files railregen writes into an output folder; ``--overwrite`` clears a
+folder only when everything in it has one of these (or is a folder of such files), so that a
+mistyped ``--out`` cannot delete someone's documents."""
+
+
+def _foreign(folder: Path) -> Path | None:
+    """The first entry under ``folder`` that railregen would not have written, if any."""
+    for entry in sorted(folder.iterdir()):
+        if entry.is_symlink():
+            return entry
+        if entry.is_dir():
+            inner = _foreign(entry)
+            if inner is not None:
+                return inner
+        elif entry.suffix not in OUTPUT_SUFFIXES and not entry.name.endswith(".tmp"):
+            return entry
+    return None
+
+
+def check_output_folder(out, *, overwrite: bool = False, resume: bool = False,
+                        option: str = "--out") -> Path:
+    """Check an output folder before any compute; return it as a Path.
+
+    Refused, with one line naming ``option``: an empty path, the current folder or one above
+    it, an existing file (or a file where a parent folder should be), a folder that cannot be
+    written, and (unless ``resume`` or ``overwrite``) a folder that is not empty. With
+    ``overwrite`` a non-empty folder is accepted only if it holds nothing but railregen output
+    files (:data:`OUTPUT_SUFFIXES`); :func:`staged_output` then replaces it.
+    """
+    from railregen.errors import RailregenInputError
+
+    text = str(out)
+    p = Path(out)
+    where = f"{option} = {text!r}"
+    if text.strip() == "" or text.strip() == ".":
+        raise RailregenInputError(f"{where}: empty or the current folder; allowed: a folder "
+                                  f"name, e.g. {option} results/")
+    here = Path.cwd().resolve()
+    full = p.resolve()
+    if full == here or full in here.parents:
+        raise RailregenInputError(f"{where}: the current folder or one above it; allowed: a "
+                                  f"new or empty folder")
+    if p.exists() and not p.is_dir():
+        allowed = "a folder (new, or one to resume)" if resume else \
+            "a folder (new, or empty, or with --overwrite a railregen output folder)"
+        raise RailregenInputError(f"{where}: is an existing file; allowed: {allowed}")
+    anc = full.parent
+    while not anc.exists():
+        anc = anc.parent
+    if not anc.is_dir():
+        raise RailregenInputError(f"{where}: {str(anc)!r} is a file, not a folder")
+    if not os.access(anc, os.W_OK | os.X_OK) or (p.is_dir() and not os.access(p, os.W_OK)):
+        raise RailregenInputError(f"{where}: not writable")
+    if p.is_dir() and not resume and any(p.iterdir()):
+        if not overwrite:
+            n = sum(1 for _ in p.iterdir())
+            raise RailregenInputError(
+                f"{where}: folder is not empty ({n} entries, perhaps an earlier run); allowed: a "
+                f"new or empty folder, or --overwrite to replace its files")
+        bad = _foreign(p)
+        if bad is not None:
+            raise RailregenInputError(
+                f"{where}: --overwrite refused, {str(bad.relative_to(p))!r} is not a railregen "
+                f"output file; allowed: a folder holding only {', '.join(OUTPUT_SUFFIXES)} files")
+    return p
+
+
+@contextmanager
+def staged_output(out):
+    """Yield a temporary sibling folder of ``out``; move it into place when the block ends.
+
+    The temporary folder (``.NAME.XXXX.partial`` beside ``out``) is removed if the block raises
+    (a Ctrl-C included), so ``out`` holds either the whole result of this run or nothing of it.
+    An existing ``out`` (empty, or accepted by :func:`check_output_folder` with
+    ``overwrite``) is replaced; a Ctrl-C during the final renames is ignored (the result is
+    complete by then).
+    """
+    out = Path(out)
+    parent = out.absolute().parent
+    made = [d for d in (parent, *parent.parents) if not d.exists()]
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.", suffix=".partial"))
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp's 0700 widened as for a plain mkdir
+        yield tmp
+        with _ignoring_sigint():
+            old = None
+            if out.is_dir():
+                if any(out.iterdir()):
+                    old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.",
+                                                suffix=".old"))
+                    os.rename(out, old / "previous")
+                else:
+                    out.rmdir()
+            os.rename(tmp, out)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        for d in made:
+            with suppress(OSError):
+                d.rmdir()
+        raise
+
+
+@contextmanager
+def _ignoring_sigint():
+    """Hold off Ctrl-C (SIGINT) in the block (main thread only; elsewhere a no-op)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

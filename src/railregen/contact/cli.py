@@ -15,10 +15,11 @@ import numpy as np
 import typer
 
 from railregen import __version__
+from railregen.clitools import OverwriteOpt, guarded
 from railregen.contact import geometry as geo
 from railregen.contact.profiles import read_profile, standard_profile
 from railregen.errors import RailregenInputError
-from railregen.io import atomic_write, write_json
+from railregen.io import atomic_write, check_output_folder, staged_output, write_json
 
 PLOTS = ("profiles.png", "rolling_radius_difference.png", "contact_angle.png",
          "contact_points.png", "conicity.png")
@@ -217,7 +218,8 @@ def run_contact(out, wheel="s1002", rail="60e1", inclination="1/40", gauge=1.435
 
 
 def contact(
-    out: Annotated[Path, typer.Option("--out", help="Output directory.")],
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path(
+        "contact-output"),
     wheel: Annotated[str, typer.Option("--wheel", help="Wheel profile: s1002.")] = "s1002",
     rail: Annotated[str, typer.Option("--rail", help="Rail profile: 60e1 (UIC60).")] = "60e1",
     inclination: Annotated[str, typer.Option(
@@ -228,11 +230,13 @@ def contact(
     radius: Annotated[float, typer.Option(
         "--radius", help="Nominal wheel radius in m (CRH380A 0.43).")] = 0.43,
     wheel_file: Annotated[Path | None, typer.Option(
-        "--wheel-file", help="Wheel profile file (y z, or SIMPACK .prw).")] = None,
+        "--wheel-file", help="Wheel profile file (y z, or SIMPACK .prw).",
+        show_default="none: --wheel")] = None,
     rail_file: Annotated[Path | None, typer.Option(
-        "--rail-file", help="Upright rail profile file (y z, or SIMPACK .prr).")] = None,
+        "--rail-file", help="Upright rail profile file (y z, or SIMPACK .prr).",
+        show_default="none: --rail")] = None,
     unit: Annotated[str | None, typer.Option(
-        "--unit", help="Length unit of profile files: mm (default) or m.")] = None,
+        "--unit", help="Length unit of profile files: mm or m.", show_default="mm")] = None,
     y_max: Annotated[float, typer.Option("--y-max", help="Table range ±y_max in m.")] = 0.012,
     step: Annotated[float, typer.Option("--step", help="Table spacing in m.")] = 1e-4,
     amplitude: Annotated[float, typer.Option(
@@ -240,15 +244,15 @@ def contact(
     = 0.003,
     method: Annotated[str, typer.Option(
         "--method", help=f"Conicity method: {', '.join(geo.CONICITY_METHODS)}.")] = "harmonic",
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """Wheel/rail contact geometry: contact table against the lateral displacement,
     equivalent conicity (EN 15302) and flange contact; writes CSV, summary.json and plots."""
-    try:
-        s = run_contact(out, wheel, rail, inclination, gauge, flange_back, radius, wheel_file,
-                        rail_file, unit, y_max, step, amplitude, method)
-    except RailregenInputError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(2) from None
+    with guarded():
+        check_output_folder(out, overwrite=overwrite)
+        with staged_output(out) as stage:
+            s = run_contact(stage, wheel, rail, inclination, gauge, flange_back, radius,
+                            wheel_file, rail_file, unit, y_max, step, amplitude, method)
     ec = s["equivalent_conicity"]
     fl = s["flange_contact_shift_m"]
     typer.echo(f"{s['wheel']['name']}/{s['rail']['name']}: tan γ_e({ec['amplitude_m'] * 1e3:g} mm, "

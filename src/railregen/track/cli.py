@@ -14,8 +14,9 @@ import numpy as np
 import typer
 from scipy import signal as ssig
 
+from railregen.clitools import OverwriteOpt, guarded
 from railregen.errors import RailregenInputError
-from railregen.io import atomic_write
+from railregen.io import atomic_write, check_output_folder, staged_output
 from railregen.track.irregularity import (
     COMPONENTS,
     MAX_SPACING,
@@ -196,30 +197,36 @@ def run_track(spectrum, length, seed, out, wavelength_min=None, wavelength_max=N
 
 def track(
     spectrum: Annotated[str, typer.Option(
-        "--spectrum", help=f"Spectrum set: {', '.join(SPECTRUM_NAMES)}.")],
-    length: Annotated[float, typer.Option("--length", help="Track length (m).")],
-    seed: Annotated[int, typer.Option("--seed", help="Random-phase seed (≥ 0).")],
-    out: Annotated[Path, typer.Option("--out", help="Output directory.")],
+        "--spectrum", help=f"Spectrum set: {', '.join(SPECTRUM_NAMES)}.")] = "china-hsr",
+    length: Annotated[float, typer.Option("--length", help="Track length (m).")] = 5000.0,
+    seed: Annotated[int, typer.Option("--seed", help="Random-phase seed (≥ 0).")] = 1,
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path(
+        "track-output"),
     wavelength_min: Annotated[float | None, typer.Option(
-        "--wavelength-min", help="Shortest wavelength in m (default: the spectrum's).")] = None,
+        "--wavelength-min", help="Shortest wavelength in m.",
+        show_default="the spectrum's")] = None,
     wavelength_max: Annotated[float | None, typer.Option(
-        "--wavelength-max", help="Longest wavelength in m (default: the spectrum's).")] = None,
+        "--wavelength-max", help="Longest wavelength in m.",
+        show_default="the spectrum's")] = None,
     spacing: Annotated[float, typer.Option(
         "--spacing", help=f"Sampling in m, ≤ {MAX_SPACING} m.")] = 0.1,
     measured: Annotated[Path | None, typer.Option(
         "--measured", help="Import this measured CSV instead of synthesising; the spectrum "
-        "is then only the target.")] = None,
+        "is then only the target.", show_default="none")] = None,
     measured_unit: Annotated[str | None, typer.Option(
-        "--measured-unit", help="Unit (m, cm, mm) of measured columns without one.")] = None,
+        "--measured-unit", help="Unit (m, cm, mm) of measured columns without one.",
+        show_default="none")] = None,
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """Synthesise rail irregularity from a spectrum; write irregularity.csv, summary.json and a
-    Welch-versus-target PSD plot to OUT."""
-    try:
-        summary = run_track(spectrum, length, seed, out, wavelength_min, wavelength_max,
-                            spacing, measured, measured_unit)
-    except RailregenInputError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(2) from None
+    Welch-versus-target PSD plot to OUT. Defaults: China high-speed spectrum, 5 km, seed 1."""
+    with guarded():
+        spectrum_set(spectrum)
+        validate_grid(length, spacing)
+        check_output_folder(out, overwrite=overwrite)
+        with staged_output(out) as stage:
+            summary = run_track(spectrum, length, seed, stage, wavelength_min, wavelength_max,
+                                spacing, measured, measured_unit)
     lv = summary["rms_m"]["left_vertical"]
     typer.echo(f"{summary['spectrum']}: {summary['samples']} samples → {out}; left vertical RMS "
                f"{lv['realised'] * 1e3:.3f} mm (theory {lv['theoretical'] * 1e3:.3f} mm)")

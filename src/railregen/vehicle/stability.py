@@ -45,6 +45,7 @@ from railregen.contact.creep import shen_hedrick_elkins_nb
 from railregen.errors import RailregenInputError
 from railregen.solver.explicit import integrate_explicit
 from railregen.solver.integrators import STAT_FAILED
+from railregen.track.speed import MAX_SPEED
 from railregen.vehicle.linear_analysis import mode_name
 
 __all__ = [
@@ -914,7 +915,8 @@ class CriticalSpeed:
     scan_max_real: list = field(repr=False)
 
     def to_dict(self):
-        return asdict(self)
+        """The fields, plus ``scan_speed_kmh`` beside the scan's m/s speeds."""
+        return {**asdict(self), "scan_speed_kmh": [3.6 * v for v in self.scan_speed]}
 
 
 def _max_real(build, speed, dof_names, n_head, jac_options, options):
@@ -1151,7 +1153,8 @@ class HuntingOnset:
     status: str
 
     def to_dict(self):
-        return asdict(self)
+        """The fields, plus ``tested_speed_kmh`` beside the tested m/s speeds."""
+        return {**asdict(self), "tested_speed_kmh": [3.6 * v for v in self.tested_speed]}
 
 
 def _growth_at(build, speed, dof, amplitude, duration, sample_rate, rtol, atol, skip,
@@ -1426,11 +1429,36 @@ def full_model_builder(scenario, **overrides):
     return build
 
 
+MAX_SPEED_KMH = {"wheelset": 3600.0, "bogie": 3600.0, "full": 3.6 * MAX_SPEED}
+"""Highest --v-max-kmh per model [km/h]. The textbook models accept 1000 m/s. The 3-D model is
+built through the scenario and its speed profile, which accept 150 m/s (540 km/h,
+:data:`railregen.track.speed.MAX_SPEED`): beyond the 574.8 km/h wheel-rail record its
+creep, contact and suspension data have no meaning, and the preset's linear critical speed
+lies above that range (docs/stability.md §6.3) where only the trend matters."""
+
+
+def check_speed_range(model, v_min_kmh, v_max_kmh, n):
+    """Check the options of ``railregen stability`` in their units (km/h) before any compute."""
+    if model not in MAX_SPEED_KMH:
+        raise RailregenInputError(f"--model = {model!r}: allowed wheelset, bogie, full")
+    top = MAX_SPEED_KMH[model]
+    if not (math.isfinite(v_min_kmh) and 0 < v_min_kmh < top):
+        raise RailregenInputError(f"--v-min-kmh = {v_min_kmh:g}: out of range for --model "
+                                  f"{model}; allowed: (0, {top:g}) km/h")
+    if not (math.isfinite(v_max_kmh) and v_min_kmh < v_max_kmh <= top):
+        raise RailregenInputError(f"--v-max-kmh = {v_max_kmh:g}: out of range for --model "
+                                  f"{model}; allowed: ({v_min_kmh:g}, {top:g}] km/h (above "
+                                  f"--v-min-kmh)")
+    if not 3 <= int(n) <= 10000:
+        raise RailregenInputError(f"--n = {n}: out of range; allowed: [3, 10000]")
+
+
 def stability(
     model: Annotated[str, typer.Option(help="wheelset, bogie or full (the 3-D model of "
                                        "--scenario)")] = "bogie",
     v_min_kmh: Annotated[float, typer.Option(help="lowest speed (km/h)")] = 50.0,
-    v_max_kmh: Annotated[float, typer.Option(help="highest speed (km/h)")] = 600.0,
+    v_max_kmh: Annotated[float, typer.Option(
+        help="highest speed (km/h): at most 3600 (wheelset, bogie) or 540 (full)")] = 600.0,
     n: Annotated[int, typer.Option(help="number of speeds of the scan and root locus")] = 56,
     conicity: Annotated[float, typer.Option(help="equivalent conicity (wheelset, bogie)")] =
     0.18,
@@ -1440,17 +1468,24 @@ def stability(
                                               "around the critical speed")] = False,
     scenario: Annotated[Path | None, typer.Option(help="scenario YAML (model full; its "
                                                   "track is replaced by straight perfect "
-                                                  "track)")] = None,
+                                                  "track)",
+                                                  show_default="the default scenario")] = None,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("stability-output"),
+    overwrite: Annotated[bool, typer.Option(
+        help="replace the files of a non-empty --out folder (only railregen output files)")]
+    = False,
 ) -> None:
     """Linear critical (hunting) speed and root locus of a vehicle model.
 
-    Writes root_locus.nc, critical_speed.json and root_locus.png to --out. Speeds in km/h.
+    Writes root_locus.nc, critical_speed.json and root_locus.png to --out. Speeds in km/h
+    (the JSON gives m/s and km/h).
     """
-    try:
-        _speed_range(v_min_kmh / 3.6, v_max_kmh / 3.6)
-        if not 3 <= int(n) <= 10000:
-            raise RailregenInputError(f"n = {n}: allowed range [3, 10000]")
+    from railregen.clitools import guarded
+    from railregen.io import check_output_folder, staged_output
+
+    with guarded():
+        check_speed_range(model, v_min_kmh, v_max_kmh, n)
+        check_output_folder(out, overwrite=overwrite)
         onset = {"dof": 0}
         options = {}
         if model == "wheelset":
@@ -1470,14 +1505,10 @@ def stability(
             onset = {"dof": names.index("wheelset1_lateral"), "amplitude": 2e-5,
                      "duration": 20.0, "sample_rate": 200.0, "rtol": 1e-8,
                      "atol": build.state_scale * 1e-9, "skip": 0.5, "xtol": 0.05}
-        else:
-            raise RailregenInputError(f"model = {model!r}: allowed wheelset, bogie, full")
         speeds = np.linspace(v_min_kmh, v_max_kmh, int(n)) / 3.6
-        res = stability_report(build, speeds, out, dof_names=names, time_domain=time_domain,
-                               onset_options=onset, **options)
-    except RailregenInputError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(2) from None
+        with staged_output(out) as stage:
+            res = stability_report(build, speeds, stage, dof_names=names,
+                                   time_domain=time_domain, onset_options=onset, **options)
     c = res["critical_speed"]
     if c["status"] == "critical":
         typer.echo(f"critical speed {c['speed_kmh']:.1f} km/h, {c['frequency_hz']:.2f} Hz "

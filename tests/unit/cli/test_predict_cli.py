@@ -46,9 +46,9 @@ def test_predict_agrees_with_a_time_domain_run(tmp_path):
     scenario = tmp_path / "s.yaml"
     scenario.write_text("primary_damper: linear\nlength: 1500\nrun_in: 200\nseed: 3\n")
     res = runner.invoke(app, ["predict", str(scenario), "--speed", "350", "--out",
-                                 str(tmp_path)])
+                                 str(tmp_path / "out")])
     assert res.exit_code == 0, res.output
-    p = json.loads((tmp_path / "prediction.json").read_text())
+    p = json.loads((tmp_path / "out" / "prediction.json").read_text())
     sc = scenario_from_dict({"primary_damper": "linear", "length": 1500, "run_in": 200,
                              "seed": 3, "speed_kmh": 350})
     duration = 1500 / (350 / 3.6)

@@ -1,0 +1,69 @@
+"""What every command of the CLI shares: one-line errors, Ctrl-C, output folders.
+
+Kept apart from :mod:`railregen.cli` so that the commands living in their own packages
+(``contact``, ``track``, ``stability``, ``sweep``, ``study``) use it without importing the main
+CLI (which imports them). Light at import: typer and the standard library only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from railregen.errors import RailregenInputError
+
+INTERRUPTED = 130
+"""Exit status after Ctrl-C (128 + SIGINT, the shell convention)."""
+
+OverwriteOpt = Annotated[bool, typer.Option(
+    help="replace the files of a non-empty --out folder (only railregen output files)")]
+
+
+def is_interrupt(exc: BaseException) -> bool:
+    """Whether ``exc`` is, or was raised while handling, a KeyboardInterrupt.
+
+    A Ctrl-C that lands inside a numba-compiled call surfaces as ``SystemError: CPUDispatcher(…)
+    returned a result with an exception set`` whose context is the KeyboardInterrupt.
+    """
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+@contextmanager
+def guarded(kept: Callable[[], int] | None = None):
+    """Input errors → ``error: …`` (one line, exit 2); Ctrl-C → one line, exit 130.
+
+    ``kept`` (sweeps, studies) counts the finished runs left in the folder for the message
+    ``interrupted; N finished runs kept``; without it the message is ``interrupted; nothing
+    written`` (the command's output is staged, :func:`railregen.io.staged_output`).
+    """
+    try:
+        yield
+    except RailregenInputError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
+    except (KeyboardInterrupt, SystemError) as exc:
+        if not is_interrupt(exc):
+            raise
+        msg = "interrupted; nothing written" if kept is None else \
+            f"interrupted; {kept()} finished runs kept"
+        typer.echo(msg, err=True)
+        raise typer.Exit(INTERRUPTED) from None
+
+
+def finished_runs(folder: Path) -> int:
+    """Finished sweep runs under ``folder`` (``runs/<hash>.json`` beside its ``.nc``)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return 0
+    return sum(1 for p in folder.rglob("runs/*.json")
+               if not p.name.endswith(".error.json") and p.with_suffix(".nc").exists())
