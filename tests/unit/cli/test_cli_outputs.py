@@ -22,7 +22,7 @@ SWEEP_SPEC = ROOT / "examples" / "sweep_speed_track.yaml"
 
 # each command with arguments that pass its input checks (the output check comes next)
 COMMANDS = {
-    "rig": ["rig", "--cycles", "2"],
+    "rig": ["rig", "--cycles", "4"],
     "run": ["run", "--length", "300"],
     "predict": ["predict"],
     "contact": ["contact"],
