@@ -249,6 +249,8 @@ def contact(
     """Wheel/rail contact geometry: contact table against the lateral displacement,
     equivalent conicity (EN 15302) and flange contact; writes CSV, summary.json and plots."""
     with guarded():
+        _profiles(wheel, rail, wheel_file, rail_file, unit)  # inputs before the output path
+        geo.parse_inclination(inclination)
         check_output_folder(out, overwrite=overwrite)
         with staged_output(out) as stage:
             s = run_contact(stage, wheel, rail, inclination, gauge, flange_back, radius,
