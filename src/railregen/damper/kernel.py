@@ -128,12 +128,38 @@ def initial_state(p: np.ndarray, x0: float) -> np.ndarray:
     z = np.zeros(n)
     if int(p[L.KIND]) == L.REGENERATIVE:
         if int(p[L.ACC_KIND]) != L.ACC_NONE:
-            z[L.S_V_ACC - state_shift(p)] = brentq(lambda vol: accumulator_state(p, vol)[0],
-                                  -10.0 * max(p[L.ACC_PRELOAD], 1e4) / p[L.ACC_STOP], 0.0,
-                                  xtol=1e-30, rtol=1e-15)
+            z[L.S_V_ACC - state_shift(p)] = _empty_accumulator_volume(p)
     elif n == 1:
         z[0] = x0
     return z
+
+
+def _empty_accumulator_volume(p: np.ndarray) -> float:
+    """Oil volume at which the accumulator's gauge pressure is zero (its rest state).
+
+    The pressure is increasing in the volume; the root lies within a few stop-blend widths
+    ``w = max(P_pre, 1e4 Pa)/K_stop`` of zero: below it for a preload above ~7 kPa, above it
+    for a smaller one (the blend's softplus lifts the volume where the law's pressure is zero),
+    so the bracket grows from ``[−10·w, 0]`` on either side until it holds the root (a zero
+    preload included).
+    """
+    width = max(p[L.ACC_PRELOAD], 1e4) / p[L.ACC_STOP]
+
+    def pressure(vol):
+        return accumulator_state(p, vol)[0]
+
+    lo, hi = -10.0 * width, 0.0
+    for _ in range(200):
+        if pressure(lo) < 0.0:
+            break
+        lo *= 2.0
+    step = width
+    for _ in range(200):
+        if pressure(hi) > 0.0:
+            break
+        hi += step
+        step *= 2.0
+    return brentq(pressure, lo, hi, xtol=1e-30, rtol=1e-15)
 
 
 @njit(cache=True)

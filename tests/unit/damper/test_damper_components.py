@@ -138,3 +138,27 @@ def test_open_port_closed_form_equals_bracketed_newton(q, p_line):
     root = brentq(lambda x: _port_residual(x, q, 0.0, 0.0, p_line, c, crack, ptr, leak)[0],
                   -1e8, 1e8, xtol=1e-9, rtol=1e-15)
     assert p == pytest.approx(root, rel=1e-10, abs=1e-4)  # 1e-4 Pa: the bracketed path
+
+
+@pytest.mark.parametrize("preset", ["psrd", "herd"])
+@pytest.mark.parametrize("preload", [0.0, 1e3, 4.9e3, 2e6])
+def test_rest_state_for_any_allowed_preload(preset, preload):
+    """Issue 17: a preload below ~5 kPa (0 included, allowed range [0, 5e7] Pa) crashed the
+    rest-state root search (no sign change in its bracket). The rest state is where the
+    accumulator's gauge pressure is zero, and a rig run from it works."""
+    from railregen.config.damper import load_damper, to_params
+    from railregen.config.rig import RigConfig, SineExcitation
+    from railregen.damper.kernel import initial_state
+    from railregen.damper.regenerative import accumulator_state
+    from railregen.rig import rig_summary, simulate_rig
+
+    base = load_damper(preset)
+    damper = base.model_copy(update={"accumulator": base.accumulator.model_copy(
+        update={"preload": preload})})
+    p = to_params(damper)
+    z0 = initial_state(p, 0.0)
+    assert abs(accumulator_state(p, z0[0])[0]) < 1e-6
+    ds = simulate_rig(RigConfig(damper=damper, excitation=SineExcitation(
+        frequency=2.0, amplitude=0.01, cycles=3)))
+    s = rig_summary(ds)
+    assert np.isfinite(s["mean_output_power_W"]) and s["mean_output_power_W"] > 0
