@@ -296,3 +296,41 @@ def spring_accumulator_stiffness(volume, capacity, preload_gauge, compliance, st
     lp, _ = _spring_law(s, capacity, preload_gauge, compliance, stop_stiffness)
     lk = 1.0 / compliance if s <= capacity else stop_stiffness
     return _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+
+
+@njit(cache=True)
+def gas_accumulator_pressure_stiffness(volume, capacity, preload_gauge, polytropic_exponent,
+                                       atmospheric, stop_stiffness):
+    """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`gas_accumulator_state` in one pass.
+
+    The same formulas as :func:`gas_accumulator_state` and :func:`gas_accumulator_stiffness`
+    (one softplus and one power instead of two and four, no energy): the line node's pressure on
+    the IMEX integrator's hot path.
+    """
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    v_gas = max(capacity - s, 1e-6 * capacity)
+    p_abs = (preload_gauge + atmospheric) * (capacity / v_gas) ** polytropic_exponent
+    lp = p_abs - atmospheric
+    lk = polytropic_exponent * p_abs / (capacity - s) if capacity - s > 1e-6 * capacity else 0.0
+    gap = volume - s
+    p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
+    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+
+
+@njit(cache=True)
+def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, compliance,
+                                          stop_stiffness):
+    """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`spring_accumulator_state` in one pass (the
+    formulas of :func:`spring_accumulator_state` and :func:`spring_accumulator_stiffness`)."""
+    width = max(preload_gauge, 1e4) / stop_stiffness
+    s, ds = softplus(volume, width)
+    if s <= capacity:
+        lp = preload_gauge + s / compliance
+        lk = 1.0 / compliance
+    else:
+        lp = preload_gauge + capacity / compliance + stop_stiffness * (s - capacity)
+        lk = stop_stiffness
+    gap = volume - s
+    p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
+    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)

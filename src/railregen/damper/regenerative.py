@@ -41,9 +41,11 @@ from railregen.damper.hydraulics import (
     check_valve_flow,
     check_valve_flow_slope,
     check_valve_inverse,
+    gas_accumulator_pressure_stiffness,
     gas_accumulator_state,
     gas_accumulator_stiffness,
     regularised_sqrt,
+    spring_accumulator_pressure_stiffness,
     spring_accumulator_state,
     spring_accumulator_stiffness,
 )
@@ -103,8 +105,10 @@ def solve_port_pressure(q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
     Newton starts from the inverted law of the conducting valve; steps that leave the bracket of
     known residual signs are replaced by bisection (or by outward steps before a bracket exists).
     """
-    if (q_fixed == q_fixed and p_line >= 0.0
-            and abs(q_fixed) > OPEN_FLOW_FACTOR * leak * (p_line + 2.0 * (crack + ptr))):
+    if (q_fixed == q_fixed and p_line >= -crack
+            and abs(q_fixed) > OPEN_FLOW_FACTOR * leak * (abs(p_line) + 2.0 * (crack + ptr))):
+        # one valve carries the flow; the port's other valve stays shut for p_line ≥ −P_crack
+        # (its drop is −p_line minus the open valve's, at most 0 below cracking)
         return _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak)
     # initial guess: the law of the valve that carries the flow, inverted in closed form (exact
     # but for the leakage), so that Newton converges in one or two steps
@@ -218,6 +222,21 @@ def accumulator_stiffness(p, volume):
 
 
 @njit(cache=True)
+def accumulator_pressure_stiffness(p, volume):
+    """:func:`accumulator_state`'s pressure and :func:`accumulator_stiffness` in one pass."""
+    kind = int(p[L.ACC_KIND])
+    if kind == L.ACC_GAS:
+        return gas_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
+                                                  p[L.ACC_EXPONENT], p[L.P_ATM],
+                                                  p[L.ACC_STOP])
+    if kind == L.ACC_SPRING:
+        return spring_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY],
+                                                     p[L.ACC_PRELOAD], p[L.ACC_COMPLIANCE],
+                                                     p[L.ACC_STOP])
+    return 0.0, 0.0
+
+
+@njit(cache=True)
 def line_is_quasi_steady(p):
     """Whether the high-pressure line is the quasi-steady node of the accumulator (see module)."""
     return int(p[L.ACC_KIND]) != L.ACC_NONE and int(p[L.LINE_MODEL]) != L.LINE_COMPLIANT
@@ -313,8 +332,7 @@ def node_storage(p, s):
     """
     c_line = p[L.V_LINE] / p[L.BULK_LINE]
     if line_is_quasi_steady(p):
-        p_line, _ = accumulator_state(p, s)
-        k = accumulator_stiffness(p, s)
+        p_line, k = accumulator_pressure_stiffness(p, s)
         return s + c_line * p_line, 1.0 + c_line * k, p_line, k
     return c_line * s, c_line, s, 1.0
 
@@ -359,8 +377,8 @@ def _bridge_is_open(p, v, p_line):
     delivered flow is the displacement flow less the closed valves' leakage
     (:func:`solve_port_pressure`'s closed-form branch)."""
     q_small = min(p[L.A_CAP], p[L.A_ROD]) * abs(v)
-    return p_line >= 0.0 and q_small > OPEN_FLOW_FACTOR * p[L.CV_LEAK] * (
-        p_line + 2.0 * (p[L.CV_CRACK] + p[L.CV_PTRANS]))
+    return p_line >= -p[L.CV_CRACK] and q_small > OPEN_FLOW_FACTOR * p[L.CV_LEAK] * (
+        abs(p_line) + 2.0 * (p[L.CV_CRACK] + p[L.CV_PTRANS]))
 
 
 @njit(cache=True)
@@ -530,8 +548,7 @@ def regenerative_eval(p, z, x, v, dz, y):
     k_acc = 0.0
     if qs:
         # quasi-steady line node: the line sits at the accumulator pressure
-        p_line, _ = accumulator_state(p, z[i_v])
-        k_acc = accumulator_stiffness(p, z[i_v])
+        p_line, k_acc = accumulator_pressure_stiffness(p, z[i_v])
     else:
         p_line = z[L.S_P_LINE]
 

@@ -60,3 +60,37 @@ def test_modes_lists_named_modes():
     res = runner.invoke(app, ["modes"])
     assert res.exit_code == 0
     assert "carbody bounce" in res.output and "bogie" in res.output
+
+
+@pytest.mark.parametrize(("solver", "method"), [(None, "imex"), ("reference", "tr-bdf2")])
+def test_run_solver_option_and_compile_time_apart(tmp_path, solver, method):
+    """README: ``railregen run --damper psrd ... --solver reference``; the default with
+    regenerative dampers is the IMEX integrator. The summary gives the compile time apart and
+    the real-time factor over the integration alone."""
+    out = tmp_path / "run"
+    args = ["run", "--damper", "psrd", "--length", "60", "--out", str(out)]
+    res = runner.invoke(app, args + (["--solver", solver] if solver else []))
+    assert res.exit_code == 0, res.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["solver"]["method"] == method
+    assert s["compile_time_s"] >= 0.0
+    assert s["real_time_factor"] == pytest.approx(s["simulated_time_s"] / s["wall_time_s"])
+    assert f"({method};" in res.output
+
+
+def test_run_solver_imex_refused_for_compressible_chambers(tmp_path):
+    """``solver.method: imex`` with a damper it cannot take is a one-line input error before
+    any compute; ``auto`` takes the reference solver for it."""
+    import yaml
+
+    from railregen.config.damper import load_damper
+
+    d = load_damper("psrd").model_dump(mode="json")
+    d["cylinder"]["compressible"] = True
+    path = tmp_path / "compressible.yaml"
+    path.write_text(yaml.safe_dump(d))
+    res = runner.invoke(app, ["run", "--damper", str(path), "--length", "40", "--solver",
+                              "imex", "--out", str(tmp_path / "x")])
+    assert res.exit_code == 2
+    assert "solver.method = 'imex'" in res.output and "compressible chambers" in res.output
+    assert len(res.output.strip().splitlines()) == 1

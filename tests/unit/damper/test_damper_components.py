@@ -124,7 +124,7 @@ def test_check_valve_inverse_is_the_orifice_law_far_above_cracking():
     assert check_valve_inverse(q, c, crack, ptr) == pytest.approx(crack + (q / c) ** 2, rel=1e-4)
 
 
-@pytest.mark.parametrize("p_line", [0.0, 2e4, 3e5, 5e6])
+@pytest.mark.parametrize("p_line", [-1e4, -5e3, 0.0, 2e4, 3e5, 5e6])  # down to −P_crack
 @pytest.mark.parametrize("q", [-3e-3, -2.5e-4, -1e-6, -1e-7, -2e-9, 2e-9, 5e-8, 1e-7, 1e-6,
                                2.5e-4, 3e-3])
 def test_open_port_closed_form_equals_bracketed_newton(q, p_line):
@@ -162,3 +162,27 @@ def test_rest_state_for_any_allowed_preload(preset, preload):
         frequency=2.0, amplitude=0.01, cycles=3)))
     s = rig_summary(ds)
     assert np.isfinite(s["mean_output_power_W"]) and s["mean_output_power_W"] > 0
+
+
+@pytest.mark.parametrize("preset", ["psrd", "herd"])
+def test_one_pass_accumulator_pressure_and_stiffness_equal_the_separate_laws(preset):
+    """The solver's one-pass law (no energy) against the state and stiffness functions, and
+    the stiffness against a central difference of the pressure, across the empty stop."""
+    from railregen.config.damper import load_damper, to_params
+    from railregen.damper import layout as L
+    from railregen.damper.regenerative import (
+        accumulator_pressure_stiffness,
+        accumulator_state,
+        accumulator_stiffness,
+    )
+
+    p = to_params(load_damper(preset))
+    width = max(p[L.ACC_PRELOAD], 1e4) / p[L.ACC_STOP]
+    for vol in np.concatenate([np.linspace(-20, 20, 81) * width,
+                               np.linspace(0, 0.99, 23) * p[L.ACC_CAPACITY]]):
+        pr, k = accumulator_pressure_stiffness(p, vol)
+        assert pr == pytest.approx(accumulator_state(p, vol)[0], rel=1e-13, abs=1e-6)
+        assert k == pytest.approx(accumulator_stiffness(p, vol), rel=1e-13)
+        h = 1e-4 * width
+        fd = (accumulator_state(p, vol + h)[0] - accumulator_state(p, vol - h)[0]) / (2 * h)
+        assert k == pytest.approx(fd, rel=1e-4)
