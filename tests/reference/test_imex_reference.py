@@ -163,3 +163,24 @@ def test_second_process_compiles_nothing(tmp_path):
                              check=True, cwd=tmp_path)
     res = json.loads(out.stdout.strip().splitlines()[-1])
     assert res == {"hits": 1, "misses": 0, "method": "imex"}, res
+
+
+@pytest.mark.slow
+def test_imex_matches_the_reference_solver_in_the_3d_model():
+    """The 3-D model with 8 PSRDs (Kalker's linear creep law, straight, china-hsr): the same
+    tolerances on the 12 vertical dampers and the vertical accelerations. At the default step
+    this 200 m case is at 0.44 % on the mean output power (docs/validation.md §5: Kalker on
+    300 m, FASTSIM on 150 m, both within tolerance); the test takes half the step, where the
+    error is several times smaller, so that it does not sit on the tolerance on another CPU."""
+    case = {"model": "full", "primary_damper": "psrd", "creep_law": "kalker-linear",
+            "length": 200.0, "run_in": 100.0}
+    a = _summary(case, "imex", step=2e-4)
+    b = _summary(case, "reference", rtol=1e-5)
+    assert a["solver"]["method"] == "imex"
+    va = {**a, "dampers": a["dampers"][:12]}
+    vb = {**b, "dampers": b["dampers"][:12]}
+    dev = _deviations(va, vb)
+    for k, tol in DAMPER_KPIS.items():
+        assert dev[k] < tol, (k, dev)
+    for k in VEHICLE_KPIS:
+        assert dev[k] < 1.0, (k, dev)
