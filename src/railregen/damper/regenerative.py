@@ -416,23 +416,34 @@ def solve_line_node(p, base, coef, guess, v, omega):
     at every iterate. Returns ``(s, iterations, converged)``.
     """
     _, _, p0, _ = node_storage(p, guess)
+    fast = _bridge_is_open(p, v, p0)
+    s, n_iter, converged = _node_newton(p, base, coef, guess, v, omega, fast)
+    if fast:
+        _, _, pl, _ = node_storage(p, s)
+        if not _bridge_is_open(p, v, pl):
+            # the root left the open-bridge regime: solve again with the whole bridge
+            s, n_full, converged = _node_newton(p, base, coef, guess, v, omega, False)
+            n_iter += n_full
+    return s, n_iter, converged
+
+
+@njit(cache=True)
+def _node_newton(p, base, coef, guess, v, omega, open_bridge):
+    """The iterations of :func:`solve_line_node`: the net inflow from the closed-form open
+    bridge (``open_bridge``) or from the whole bridge at every iterate (any regime)."""
     leak = p[L.CV_LEAK]
     q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
     eps = (1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal)
     ps = p[L.P_LEAK_SCALE]
-    fast = _bridge_is_open(p, v, p0)
     q_disp = (p[L.A_ROD] if v > 0.0 else p[L.A_CAP]) * abs(v) - 2.0 * leak * p[L.CV_CRACK]
     s = guess
     lo = -math.inf
     hi = math.inf
     s_prev = math.nan
     r_prev = math.nan
-    n_iter = 0
-    converged = False
-    for _ in range(NODE_MAXIT):
-        n_iter += 1
+    for n_iter in range(1, NODE_MAXIT + 1):
         w, dw, pl, k = node_storage(p, s)
-        if fast:
+        if open_bridge:
             u = pl / ps
             th = 1.0 if u > 20.0 else math.tanh(u)
             q = q_disp - 2.0 * leak * pl - q_ideal - eps * th
@@ -445,47 +456,6 @@ def solve_line_node(p, base, coef, guess, v, omega):
         elif r < 0.0:
             lo = s
         else:
-            converged = True
-            break
-        slope = dw - coef * dq * k
-        if s_prev == s_prev and s != s_prev and (r - r_prev) / (s - s_prev) > 0.0:
-            slope = (r - r_prev) / (s - s_prev)
-        s_new = _safeguarded_newton(lo, hi, s, s - r / slope)
-        move = abs(s_new - s) * k
-        s_prev = s
-        r_prev = r
-        s = s_new
-        if move < NODE_TOL_PA or abs(s - s_prev) <= 1e-15 * abs(s):
-            converged = True
-            break
-    if fast:
-        _, _, pl, _ = node_storage(p, s)
-        if not _bridge_is_open(p, v, pl):
-            # the root left the open-bridge regime: solve again with the whole bridge
-            s_full, n_full, ok = _solve_line_node_full(p, base, coef, guess, v, omega)
-            return s_full, n_iter + n_full, ok
-    return s, n_iter, converged
-
-
-@njit(cache=True)
-def _solve_line_node_full(p, base, coef, guess, v, omega):
-    """:func:`solve_line_node` with the whole bridge evaluated at every iterate (any regime)."""
-    s = guess
-    lo = -math.inf
-    hi = math.inf
-    s_prev = math.nan
-    r_prev = math.nan
-    n_iter = 0
-    for _ in range(NODE_MAXIT):
-        n_iter += 1
-        w, dw, _, k = node_storage(p, s)
-        q, _, dq = line_node_flow(p, s, v, omega)
-        r = w - base - coef * q
-        if r > 0.0:
-            hi = s
-        elif r < 0.0:
-            lo = s
-        else:
             return s, n_iter, True
         slope = dw - coef * dq * k
         if s_prev == s_prev and s != s_prev and (r - r_prev) / (s - s_prev) > 0.0:
@@ -497,7 +467,7 @@ def _solve_line_node_full(p, base, coef, guess, v, omega):
         s = s_new
         if move < NODE_TOL_PA or abs(s - s_prev) <= 1e-15 * abs(s):
             return s, n_iter, True
-    return s, n_iter, False
+    return s, NODE_MAXIT, False
 
 
 @njit(cache=True)
