@@ -22,6 +22,7 @@ if Path(sys.argv[0]).name == "railregen" and \
 import json  # noqa: E402
 from typing import Annotated  # noqa: E402
 
+import click  # noqa: E402
 import numpy as np  # noqa: E402
 import typer  # noqa: E402
 
@@ -37,7 +38,22 @@ class RailregenTyper(typer.Typer):
     def __call__(self, *args, **kwargs):
         if signal.getsignal(signal.SIGINT) is _interrupted_at_start:
             signal.signal(signal.SIGINT, signal.default_int_handler)
-        return super().__call__(*args, **kwargs)
+        try:
+            return super().__call__(*args, **kwargs)
+        except KeyboardInterrupt:
+            # Ctrl-C while typer builds the commands (it evaluates every option's annotation
+            # and default, about a second)
+            os.write(2, b"interrupted; nothing written\n")
+            sys.exit(130)
+        except (SystemExit, click.exceptions.Exit) as exc:
+            # Ctrl-C while click parses or in a command's imports, outside its guarded block:
+            # typer turns it into a silent exit 130 (Exit(130) raised from the interrupt)
+            exit_ = exc if isinstance(exc, click.exceptions.Exit) else exc.__context__
+            if isinstance(exit_, click.exceptions.Exit) and exit_.exit_code == 130 and \
+                    isinstance(exit_.__cause__, KeyboardInterrupt):
+                os.write(2, b"interrupted; nothing written\n")
+                sys.exit(130)
+            raise
 
 
 app = RailregenTyper(add_completion=False, no_args_is_help=True, rich_markup_mode=None,

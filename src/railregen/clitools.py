@@ -7,6 +7,7 @@ CLI (which imports them). Light at import: typer and the standard library only.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
@@ -57,6 +58,9 @@ def guarded(kept: Callable[[], int] | None = None):
         msg = "interrupted; nothing written" if kept is None else \
             f"interrupted; {kept()} finished runs kept"
         typer.echo(msg, err=True)
+        # a progress display may still hold sys.stderr behind its redirection proxy, whose
+        # buffer the exit would drop
+        sys.stderr.flush()
         raise typer.Exit(INTERRUPTED) from None
 
 

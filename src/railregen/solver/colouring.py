@@ -102,7 +102,8 @@ def coloured_jacobian(sys_eval, t, z, args, f0, atol, jac, ytmp, stats, colourin
     ``colouring`` is :func:`colouring_arrays`; ``f0 = f(t, z)``; the step of column ``j`` is
     ``1.5e-8·max(|z_j|, atol_j)`` (as the dense forward difference of
     :mod:`railregen.solver.integrators`). Entries outside the pattern are zero. ``stats[2]``
-    counts the calls, ``stats[3]`` the Jacobian. Not cached on disk (function argument).
+    counts the calls, ``stats[3]`` the Jacobian. Inlined into its callers (function argument),
+which numba can then cache.
     """
     col_ptr, cols, row_ptr, rows = colouring
     n = z.shape[0]

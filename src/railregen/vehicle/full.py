@@ -497,8 +497,9 @@ def full_rhs(t, z, args, dz, y, contact_fn):
     """Right-hand side and outputs of the 3-D vehicle (module equations).
 
     ``contact_fn`` is the compiled contact element of one wheelset with the signature of
-    :func:`railregen.vehicle.wheel_rail.wheelset_contact`. Not cached on disk (it takes a
-    function argument); :func:`make_full_eval` binds it.
+    :func:`railregen.vehicle.wheel_rail.wheelset_contact`. Inlined into its callers, which
+    name the element as a global (:func:`full_eval`, cached on disk) or bind another one
+    (:func:`make_full_eval`, compiled per process).
     """
     (mass, s_ptr, s_idx, s_val, el, d_ptr, d_idx, d_val, dP, doff, dnz, b_ptr, b_idx, b_val,
      bump, body_mass, body_iz, body_idx, ws, z_static, gyro, cargs, exc_r, exc_rd, exc_dt,
