@@ -17,9 +17,9 @@ THREAD_ENV = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "M
 worker's numba, OpenMP and BLAS pools get one thread (no oversubscription)."""
 
 WARM_UP_SCENARIO = {"length": 25.0, "run_in": 0.0, "speed_kmh": 200.0}
-"""A run of about 0.5 s simulated that compiles the solver's numba kernels which cannot be
-cached (they take functions as arguments: about 10 s once per process), so that no sweep run's
-``wall_time_s`` includes the compilation."""
+"""A run of about 0.5 s simulated that loads the solver's numba kernels from the disk cache (or,
+the first time after an install, compiles them) before the worker's first sweep run; the runs'
+``wall_time_s`` excludes the compile anyway (``compile_time_s``)."""
 
 PARENT_POLL_S = 0.5
 """How often a local pool worker checks that the sweep process that started it still lives."""
