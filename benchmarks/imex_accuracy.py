@@ -13,7 +13,8 @@ subset with the tolerances is ``tests/reference/test_imex_reference.py``).
 
 Run: ``python benchmarks/imex_accuracy.py`` (2 000 m after a 200 m run-in, ≈ 9 min on one core;
 ``--quick``: 500 m, the three china-hsr cases and the track layer only; ``--step S``: the IMEX
-step ``S`` seconds instead of the default).
+step ``S`` seconds instead of the default; ``--scheme NAME``: another IMEX pair,
+``solver.scheme``).
 """
 
 import sys
@@ -79,8 +80,10 @@ def main():
     quick = "--quick" in sys.argv[1:]
     length = 500.0 if quick else 2000.0
     step = {"step": float(sys.argv[sys.argv.index("--step") + 1])} if "--step" in sys.argv else {}
-    print(f"vertical model, IMEX (default step) against TR-BDF2 rtol 1e-5, {length:.0f} m after "
-          "200 m; largest deviation, %")
+    if "--scheme" in sys.argv:
+        step["scheme"] = sys.argv[sys.argv.index("--scheme") + 1]
+    print(f"vertical model, IMEX {step or '(defaults)'} against TR-BDF2 rtol 1e-5, "
+          f"{length:.0f} m after 200 m; largest deviation, %")
     print("| case | P_in | P_out | η | v_rms | F_rms | F_peak | carbody a | bogie a | wheelset a "
           "| N_MV | energy balance |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")

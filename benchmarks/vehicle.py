@@ -2,7 +2,8 @@
 vertical model, each solver against the reference measured in the same run (issue 12).
 
 Cases (CRH380A, 350 km/h, china-hsr): linear dampers (the explicit Dormand–Prince path); 8 PSRDs;
-8 HERDs; 8 PSRDs + 4 secondary HERDs; 8 PSRDs on the ballasted track layer. For each case the
+8 HERDs; 8 PSRDs + 4 secondary HERDs; 8 PSRDs on the ballasted track layer; 8 PSRDs and 8 PSRDs +
+4 secondary HERDs with the second-order IMEX pair ``solver.scheme: ars232``. For each case the
 default solver (``auto``: the partitioned IMEX integrator with regenerative dampers) and the
 reference, the adaptive TR-BDF2 at its default rtol 1e-4 (what ``auto`` ran before issue 12),
 on the same scenario and realisation; the reference covers a shorter run (it is slow) and real-
@@ -33,6 +34,10 @@ CASES = (
     ("8 PSRDs + 4 secondary HERDs", {"primary_damper": "psrd",
                                      "secondary_damper": "herd-secondary"}),
     ("8 PSRDs, ballasted track layer", {"primary_damper": "psrd", "track_model": "ballasted"}),
+    ("8 PSRDs, solver.scheme ars232", {"primary_damper": "psrd", "solver": {"scheme": "ars232"}}),
+    ("8 PSRDs + 4 secondary HERDs, ars232", {"primary_damper": "psrd",
+                                             "secondary_damper": "herd-secondary",
+                                             "solver": {"scheme": "ars232"}}),
 )
 
 
@@ -40,7 +45,7 @@ def timed(case: dict, length: float, method: str, repeat: int):
     """Integrate ``case`` over ``length`` m (50 m run-in) with ``method``: RTF (wall, CPU),
     steps, the method used, its step, compile time, and the run's states."""
     sc = scenario_from_dict({**case, "length": length, "run_in": 50.0,
-                             "solver": {"method": method}})
+                             "solver": {**case.get("solver", {}), "method": method}})
     sysd = run.build_system(sc)
     nd = len(sysd["configs"])
     ny = output_layout(nd, sysd["geometry"].n_track_lumps)["_total"][1]

@@ -4,11 +4,13 @@ output folders (checked before any compute, staged in a temporary sibling, renam
 from __future__ import annotations
 
 import errno
+import glob
 import json
 import math
 import os
 import shutil
 import signal
+import socket
 import sys
 import tempfile
 import threading
@@ -230,6 +232,45 @@ def check_output_folder(out, *, overwrite: bool = False, resume: bool = False,
     return p
 
 
+# written into a staging folder while its run is alive: "host pid"
+STAGE_OWNER = ".railregen-owner"
+
+
+def _owner_alive(stage: Path) -> bool:
+    """Whether the process that owns staging folder ``stage`` may still be running: True
+    unless its owner file names this host and a process id that no longer exists."""
+    try:
+        host, pid = (stage / STAGE_OWNER).read_text().split()
+        pid = int(pid)
+    except (OSError, ValueError):
+        return True  # no readable owner: not ours to judge
+    if host != socket.gethostname():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True  # exists, owned by another user
+    return True
+
+
+def remove_dead_stages(out: Path) -> list[Path]:
+    """Remove the staging folders of ``out`` (``.NAME.*.partial`` beside it) that a killed
+    run left (SIGKILL, power loss: no clean-up ran); return those removed. A folder whose
+    owner is alive, or on another host, or unknown, is left alone."""
+    out = Path(out)
+    parent = out.absolute().parent
+    if not parent.is_dir():
+        return []
+    removed = []
+    for stage in parent.glob(f".{glob.escape(out.name)}.*.partial"):
+        if stage.is_dir() and not stage.is_symlink() and not _owner_alive(stage):
+            shutil.rmtree(stage, ignore_errors=True)
+            removed.append(stage)
+    return removed
+
+
 @contextmanager
 def staged_output(out):
     """Yield a temporary sibling folder of ``out``; move it into place when the block ends.
@@ -238,18 +279,24 @@ def staged_output(out):
     (a Ctrl-C included), so ``out`` holds either the whole result of this run or nothing of it.
     An existing ``out`` (empty, or accepted by :func:`check_output_folder` with
     ``overwrite``) is replaced; a Ctrl-C during the final renames is ignored (the result is
-    complete by then).
+    complete by then). A run killed outright (SIGKILL) leaves its staging folder, hidden and
+    named ``.partial``, never ``out``; it records its host and process id
+    (:data:`STAGE_OWNER`, removed before the move), so that the next staged run into the same
+    ``out`` removes it (:func:`remove_dead_stages`).
     """
     out = Path(out)
     parent = out.absolute().parent
     made = [d for d in (parent, *parent.parents) if not d.exists()]
     parent.mkdir(parents=True, exist_ok=True)
+    remove_dead_stages(out)
     tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.", suffix=".partial"))
     try:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o777 & ~umask)  # mkdtemp's 0700 widened as for a plain mkdir
+        (tmp / STAGE_OWNER).write_text(f"{socket.gethostname()} {os.getpid()}\n")
         yield tmp
+        (tmp / STAGE_OWNER).unlink(missing_ok=True)
         with _ignoring_sigint():
             old = None
             if out.is_dir():

@@ -76,6 +76,28 @@ def test_imex_matches_the_reference_solver(label):
 
 
 @pytest.mark.slow
+def test_ars232_keeps_the_damper_kpis_and_damps_the_wheelset_mode():
+    # solver.scheme: ars232, three right-hand sides per step instead of four (docs/model.md
+    # §4.1): the damper KPIs within the tolerances, carbody and bogie within 1 %; the
+    # wheelsets' RMS acceleration low by the numerical dissipation of RK3's polynomial at the
+    # 180 Hz wheelset mode (1.7–2.5 % on 2 000 m, docs/validation.md §5): between 0.5 and 4 %
+    case = {"primary_damper": "psrd", "length": 400.0, "run_in": 100.0}
+    a = _summary(case, "imex", scheme="ars232")
+    b = _summary(case, "reference", rtol=1e-5)
+    assert a["solver"]["scheme"] == "ars232"
+    dev = _deviations(a, b)
+    for k, tol in DAMPER_KPIS.items():
+        assert dev[k] < tol, (k, dev)
+    for k in VEHICLE_KPIS[:2]:
+        assert dev[k] < 1.0, (k, dev)
+    ws = 100 * (np.asarray(a[VEHICLE_KPIS[2]]) / np.asarray(b[VEHICLE_KPIS[2]]) - 1)
+    assert np.all(ws < -0.5) and np.all(ws > -4.0), ws
+    assert abs(a["energy_balance_error"]) < 5e-3
+    # three right-hand sides per step (and one to start each chunk)
+    assert a["solver"]["rhs_evaluations"] < 3.01 * a["solver"]["steps"]
+
+
+@pytest.mark.slow
 def test_error_falls_with_the_step_and_the_band_factor_does_not_matter():
     # HERDs on german-high at 300 km/h: the case whose error at 0.5 ms is largest (mean
     # output power 0.63 % on 400 m), dominated by the mechanics: third order in the step

@@ -56,7 +56,11 @@ class RunSolver(_Model):
 
     ``step`` is the IMEX step (default: 0.4 ms on the rigid track, shorter with a stiff track
     layer; shortened to divide the output interval ``1/sample_rate``); ``stick_band_factor``
-    the κ of the rectifier's stick band (docs/model.md).
+    the κ of the rectifier's stick band (docs/model.md); ``scheme`` the IMEX pair:
+    ``"ars343"`` (default, third order, four right-hand sides per step) or ``"ars232"`` (second
+    order, three right-hand sides and two node solves per step: 1.3–1.4× the speed, the damper
+    KPIs within the IMEX tolerances, but the wheelsets' RMS acceleration 1.7–2.5 % low from
+    its explicit part's numerical dissipation; docs/validation.md §5).
 
     Guards (issue 17): the adaptive methods end a run with a message where they need more than
     :data:`railregen.vehicle.solve.MAX_STEPS_PER_S` steps per simulated second;
@@ -71,6 +75,7 @@ class RunSolver(_Model):
     max_step: Annotated[float, _q("s", gt=1e-6, le=0.1)] = 2e-3
     step: Annotated[float | None, _q("s", gt=1e-6, le=2e-3)] = None
     stick_band_factor: Annotated[float, _q("1", ge=1.0, le=16.0)] = 4.0
+    scheme: Literal["ars343", "ars232"] = "ars343"
     sample_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 500.0
     excitation_rate: Annotated[float, _q("Hz", ge=200, le=1e5)] = 2000.0
     max_wall_s: Annotated[float | None, _q("s", gt=0.0, le=1e7)] = None

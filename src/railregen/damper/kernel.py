@@ -26,10 +26,21 @@ def damper_eval(p, z, x, v, dz, y):
         conventional_eval(p, z, x, v, dz, y)
 
 
-damper_eval_inline = njit(inline="always")(damper_eval.py_func)
-""":func:`damper_eval` (the same source) for inlining into a model's right-hand side: one call
-level less per damper, whose array arguments are reference-counted at each call (measured in
-the vertical model: 42 ns per damper and call, a fifth of the mechanics' cost per step)."""
+_regenerative_eval_inline = njit(inline="always")(regenerative_eval.py_func)
+_conventional_eval_inline = njit(inline="always")(conventional_eval.py_func)
+
+
+@njit(inline="always")
+def damper_eval_inline(p, z, x, v, dz, y):
+    """:func:`damper_eval` with the damper kernels inlined, for a model's right-hand side: no
+    call per damper, whose array arguments (four views) are reference-counted at each call.
+    Measured in the vertical model's right-hand side (one core): the damper call inlined,
+    42 ns per damper and call less; the kernels inlined too, 20–60 ns more per damper
+    (a fifth of the right-hand side with 8 PSRDs)."""
+    if int(p[L.KIND]) == L.REGENERATIVE:
+        _regenerative_eval_inline(p, z, x, v, dz, y)
+    else:
+        _conventional_eval_inline(p, z, x, v, dz, y)
 
 
 @njit(cache=True)

@@ -79,6 +79,23 @@ B = np.array([0.0, B1, B2, GAMMA])
 N_STAGES = 4
 ORDER = 3
 
+# ARS(2,3,2), Ascher, Ruuth & Spiteri (1997) §2.5: a second-order pair on the L-stable, stiffly
+# accurate two-stage SDIRK with γ = 1 − 1/√2 and a three-stage explicit tableau (δ = −2√2/3)
+# with the same weights: three right-hand sides and two node solves per step against four and
+# three, its explicit polynomial that of RK3 (b·Aᵏ·1 = 1/(k+1)!, k ≤ 2, and b·A²·1 = γ²(1 − δ)
+# = 1/6), stable on the imaginary axis up to |hλ| = √3. (ARS(2,2,2), with two right-hand sides
+# per step, was measured too: its explicit part is RK2, unstable on the imaginary axis, and
+# the wheelsets' RMS acceleration came out 128 % high on china-hsr at 0.4 ms; not offered.)
+GAMMA2 = 1.0 - 1.0 / math.sqrt(2.0)
+DELTA2 = -2.0 * math.sqrt(2.0) / 3.0
+SCHEMES = {
+    "ars343": (A_EXPLICIT, A_IMPLICIT, B, C),
+    "ars232": (np.array([[0.0, 0.0, 0.0], [GAMMA2, 0.0, 0.0], [DELTA2, 1.0 - DELTA2, 0.0]]),
+               np.array([[0.0, 0.0, 0.0], [0.0, GAMMA2, 0.0], [0.0, 1.0 - GAMMA2, GAMMA2]]),
+               np.array([0.0, 1.0 - GAMMA2, GAMMA2]), np.array([0.0, GAMMA2, 1.0])),
+}
+"""IMEX pairs by name: ``(A_explicit, A_implicit, b_explicit, c)`` (:func:`integrate_imex`)."""
+
 # slot of the stats vector that counts the line-node iterations (no Jacobians here)
 STAT_NODE_ITERATIONS = STAT_JACOBIANS
 
@@ -105,8 +122,8 @@ def explicit_stability_limit(a, b, c_imag):
 
 @njit(inline="always")
 def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_last, n_sub,
-                   imp_state, imp_omega, imp_damper, dP, max_node_failures):
-    """Integrate on the output grid ``t_out`` with ``n_sub`` ARS(3,4,3) steps per interval.
+                   imp_state, imp_omega, imp_damper, dP, max_node_failures, tableau):
+    """Integrate on the output grid ``t_out`` with ``n_sub`` IMEX steps per interval.
 
     Parameters
     ----------
@@ -132,6 +149,10 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
         The dampers' parameter vectors (:mod:`railregen.damper.layout`).
     max_node_failures : int
         Give up (``stats[STAT_FAILED] = 1``) after this many node solves without convergence.
+    tableau : tuple of ndarray
+        ``(A_explicit, A_implicit, b, c)`` of an ARS-type pair (:data:`SCHEMES`): the explicit
+        tableau's first stage at the step's start, the implicit one's first column zero and
+        stiffly accurate (its last row ``b``), the same weights ``b`` for both.
 
     Returns
     -------
@@ -141,6 +162,8 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
         right-hand-side calls, node iterations, node solves not converged (the last iterate is
         used), failed flag).
     """
+    a_exp, a_imp, b_exp, c_st = tableau
+    n_st = b_exp.shape[0]
     n = z0.shape[0]
     n_out = t_out.shape[0]
     npw = power_last - power_first + 1
@@ -150,8 +173,8 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
     Y = np.zeros((n_out, ny))
     E = np.zeros((n_out, npw))
     stats = np.zeros(N_STATS, dtype=np.int64)
-    K = np.zeros((N_STAGES, n))
-    P = np.zeros((N_STAGES, npw))
+    K = np.zeros((n_st, n))
+    P = np.zeros((n_st, npw))
     y = np.zeros(ny)
     z = z0.copy()
     zs = np.empty(n)
@@ -163,7 +186,7 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
         is_imp[imp_state[m]] = True
     w_n = np.zeros(ni)                  # the nodes' stored oil at the step's start
     w_last = np.zeros(ni)               # ... at the last stage
-    Q = np.zeros((N_STAGES, ni))        # their net inflow dW/dt at each stage
+    Q = np.zeros((n_st, ni))            # their net inflow dW/dt at each stage
     t = t_out[0]
     sys_eval(t, z, args, K[0], y)
     stats[STAT_FEVALS] += 1
@@ -182,14 +205,14 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
         h = (t_out[k + 1] - t0) / n_sub
         for s in range(n_sub):
             t = t0 + s * h
-            for st in range(1, N_STAGES):
+            for st in range(1, n_st):
                 # explicit stage values (the implicit states are overwritten below)
                 for i in range(n):
                     acc = 0.0
                     for j in range(st):
-                        acc += A_EXPLICIT[st, j] * K[j, i]
+                        acc += a_exp[st, j] * K[j, i]
                     zs[i] = z[i] + h * acc
-                ts = t + C[st] * h
+                ts = t + c_st[st] * h
                 if ni > 0:
                     motion(ts, zs, args, xs, vs)
                 for m in range(ni):
@@ -197,11 +220,11 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
                     acc = 0.0
                     acc_s = 0.0
                     for j in range(1, st):
-                        acc += A_IMPLICIT[st, j] * Q[j, m]
-                        acc_s += A_IMPLICIT[st, j] * K[j, i]
+                        acc += a_imp[st, j] * Q[j, m]
+                        acc_s += a_imp[st, j] * K[j, i]
                     base = w_n[m] + h * acc
-                    coef = h * A_IMPLICIT[st, st]
-                    guess = z[i] + h * (acc_s + A_IMPLICIT[st, st] * K[st - 1, i])
+                    coef = h * a_imp[st, st]
+                    guess = z[i] + h * (acc_s + a_imp[st, st] * K[st - 1, i])
                     d = imp_damper[m]
                     val, w_s, it, ok = damper_node_solve(dP[d], base, coef, guess, vs[d],
                                                          zs[imp_omega[m]])
@@ -225,15 +248,15 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
                     z[i] = zs[i]
                 else:
                     acc = 0.0
-                    for j in range(1, N_STAGES):
-                        acc += B[j] * K[j, i]
+                    for j in range(1, n_st):
+                        acc += b_exp[j] * K[j, i]
                     z[i] += h * acc
                 if not math.isfinite(z[i]):
                     finite = False
             for i in range(npw):
                 acc = 0.0
-                for j in range(1, N_STAGES):
-                    acc += B[j] * P[j, i]
+                for j in range(1, n_st):
+                    acc += b_exp[j] * P[j, i]
                 e[i] += h * acc
             for m in range(ni):
                 w_n[m] = w_last[m]

@@ -705,7 +705,8 @@ def integrate_full_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_max, m
 
 @njit(cache=True)
 def integrate_full_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
-                        imp_damper, dP, max_node_failures):
+                        imp_damper, dP, max_node_failures, tableau):
     """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval`."""
     return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
-                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures)
+                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
+                          tableau)

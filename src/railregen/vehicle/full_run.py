@@ -399,9 +399,9 @@ def model_integrators(sysd: dict) -> solve.ModelIntegrators:
         return integrate_blocks(rhs, jac, args, z0, t, ny, 0, last, rtol, atol, h_max, 0,
                                 max_steps, n_head, off, size)
 
-    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails):
+    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails, tableau):
         return integrate_imex(rhs, full_damper_motion, args, z0, t, ny, 0, last, n_sub, node,
-                              omega, which, dP, fails)
+                              omega, which, dP, fails, tableau)
 
     return solve.ModelIntegrators(dopri5=dopri5, tr_bdf2=tr_bdf2, imex=imex)
 

@@ -22,6 +22,7 @@ from railregen.config.scenario import Scenario
 from railregen.damper import layout as L
 from railregen.damper.kernel import imex_unsupported, node_slots
 from railregen.errors import RailregenInputError, RailregenRunError
+from railregen.solver.imex import SCHEMES
 from railregen.solver.integrators import MAX_STEPS_PER_S
 
 CHUNK_S = 1.0
@@ -213,6 +214,7 @@ class Integration:
     step: float | None
     compile_time_s: float
     wall_time_s: float
+    scheme: str = ""
 
     def __iter__(self):
         """``Z, Y, E, stats = integration`` (the tuple of the integrators themselves)."""
@@ -240,11 +242,12 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
 
     ``method``: ``"dopri5"``, Dormand–Prince 5(4) with steps up to ``explicit_max_step``;
     ``"tr-bdf2"``, the block-structured TR-BDF2 (the reference); ``"imex"``, the partitioned
-    ARS(3,4,3) at the fixed step of :func:`imex_substeps` (``stiffest``: the model's stiffest
-    mechanical mode [rad/s]). Outputs ``0 … last_power`` are integrated in time (the energies).
-    Each chunk restarts from the previous chunk's final state, energies are carried over and
-    the counters summed. Before the first chunk the integrator is compiled (or loaded from the
-    disk cache), timed apart, with ``status("compiling …")``; between chunks
+    IMEX pair ``solver.scheme`` (ARS(3,4,3) by default) at the fixed step of
+    :func:`imex_substeps` (``stiffest``: the model's stiffest mechanical mode [rad/s]). Outputs
+    ``0 … last_power`` are integrated in time (the energies). Each chunk restarts from the
+    previous chunk's final state, energies are carried over and the counters summed. Before the
+    first chunk the integrator is compiled (or loaded from the disk cache), timed apart, with
+    ``status("compiling …")``; between chunks
     ``progress(simulated_s, total_s)`` is called.
 
     Guards (issue 17): an adaptive method that needs more than :data:`MAX_STEPS_PER_S` steps
@@ -288,7 +291,7 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
 
         def arguments(z, chunk):
             return (args, z, chunk, ny, last_power, n_sub, node, omega, which, dP,
-                    MAX_NODE_FAILURES)
+                    MAX_NODE_FAILURES, SCHEMES[sc.solver.scheme])
     else:
         raise RailregenInputError(f"solver.method = {method!r}: allowed: auto, imex, "
                                   f"reference, tr-bdf2, dopri5")
@@ -364,14 +367,16 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
                 f"{t_out[-1]:.4f} s: solver.max_wall_s = {max_wall:g} s of wall-clock time "
                 "reached")
     wall = _time.perf_counter() - start
-    return Integration(out_z, out_y, out_e, stats, method, step, compile_s, wall)
+    return Integration(out_z, out_y, out_e, stats, method, step, compile_s, wall,
+                       sc.solver.scheme if method == "imex" else "")
 
 
 def solver_attrs(run: Integration, sim_s: float) -> dict:
     """Dataset attributes of the solve: method, step, counters, compile and wall times, and
     the real-time factor (simulated over integration wall time, compile excluded)."""
     st = run.stats
-    return {"solver_method": run.method, "solver_step_s": run.step or 0.0,
+    return {"solver_method": run.method, "solver_scheme": run.scheme,
+            "solver_step_s": run.step or 0.0,
             "solver_steps": int(st[0]), "solver_rejected_steps": int(st[1]),
             "solver_rhs_evaluations": int(st[2]), "solver_jacobians": int(st[3]),
             "solver_newton_failures": int(st[4]), "wall_time_s": run.wall_time_s,

@@ -578,7 +578,8 @@ def integrate_vertical_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_ma
 
 @njit(cache=True)
 def integrate_vertical_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
-                            imp_damper, dP, max_node_failures):
+                            imp_damper, dP, max_node_failures, tableau):
     """:func:`railregen.solver.imex.integrate_imex` on :func:`vertical_eval`."""
     return integrate_imex(vertical_eval, vertical_motion, args, z0, t_out, ny, 0, power_last,
-                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures)
+                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
+                          tableau)

@@ -1,6 +1,6 @@
-"""ARS(3,4,3) IMEX integrator: the tableau's order conditions (Butcher theory, from outside the
-code), the explicit part's observed order on a closed-form oscillator, its energy quadrature,
-and the imaginary-axis stability limit quoted in the docs."""
+"""ARS(3,4,3) and ARS(2,3,2) IMEX integrators: the tableaux' order conditions (Butcher theory,
+from outside the code), the explicit parts' observed order on a closed-form oscillator, the
+energy quadrature, and the imaginary-axis stability limits quoted in the docs."""
 
 import numpy as np
 from numba import njit
@@ -45,14 +45,31 @@ def _no_dampers(t, z, args, x, v):
     pass
 
 
-def _run(h_per_out, t_end=0.02, out=1e-3):
+def test_ars232_meets_the_order_conditions_of_a_second_order_imex_pair():
+    # Ascher, Ruuth & Spiteri (1997) §2.5: both tableaux second order (b·1 = 1, b·c = 1/2 with
+    # the rows of each summing to c), stiffly accurate L-stable SDIRK with γ = 1 − 1/√2
+    ae, ai, b, c = imex.SCHEMES["ars232"]
+    for a in (ae, ai):
+        np.testing.assert_allclose(a.sum(axis=1), c, atol=1e-15)
+    assert abs(b.sum() - 1.0) < 1e-15
+    assert abs(b @ c - 0.5) < 1e-15
+    np.testing.assert_allclose(ai[-1], b)
+    r_inf = 1.0 - b[1:] @ np.linalg.solve(ai[1:, 1:], np.ones(2))
+    assert abs(r_inf) < 1e-15
+    # the explicit polynomial is RK3's: b·A²·1 = γ²(1 − δ) = 1/6 (δ = −2√2/3)
+    assert abs(b @ ae @ ae @ np.ones(3) - 1 / 6) < 1e-15
+    # and the third-order condition b·c² = 1/3 is not met (a second-order pair)
+    assert abs(b @ c**2 - 1 / 3) > 0.01
+
+
+def _run(h_per_out, t_end=0.02, out=1e-3, scheme="ars343"):
     m, k = 1751.8, 2.6e9            # a wheelset on its Hertz contact, 1 218 rad/s
     c = 0.04 * np.sqrt(k * m)
     t_out = np.arange(0.0, t_end + out / 2, out)
     e = np.zeros(0, dtype=np.int64)
     Z, Y, E, st = imex.integrate_imex(_oscillator, _no_dampers, (m, c, k),
                                       np.array([1e-4, 0.0]), t_out, 1, 0, 0, h_per_out, e, e,
-                                      e, np.zeros((1, 52)), 10)
+                                      e, np.zeros((1, 52)), 10, imex.SCHEMES[scheme])
     wn = np.sqrt(k / m)
     zeta = c / (2 * np.sqrt(k * m))
     wd = wn * np.sqrt(1 - zeta**2)
@@ -95,3 +112,34 @@ def test_explicit_stability_limit_on_the_imaginary_axis():
     b4 = np.array([1, 2, 2, 1]) / 6
     r4 = np.array([imex.explicit_stability_limit(a4, b4, v) for v in y])
     assert abs(y[np.argmax(r4 > 1.0 + 1e-12)] - 2 * np.sqrt(2)) < 0.02
+
+
+def test_ars232_explicit_part_converges_at_order_three_on_the_oscillator():
+    # RK3's polynomial: third order on a linear problem, and one right-hand side fewer per
+    # step than ARS(3,4,3) (3 against 4, counted). Its numerical dissipation, |R(iy)| ≈
+    # 1 − y⁴/24 per step, takes 3 % of the oscillator's energy in 20 ms at hω = 0.30 (ARS(3,4,3):
+    # 1.5e-4): the energy balance closes at order 3 too, with a 200× larger constant. This is
+    # what leaves the vehicle's wheelset accelerations 1.7–2.5 % low (docs/validation.md §5)
+    errs, balances = [], []
+    for n_sub in (4, 8, 16):
+        Z, E, st, x, stored, e0 = _run(n_sub, scheme="ars232")
+        assert st[imex.STAT_FAILED] == 0
+        assert st[imex.STAT_FEVALS] == 1 + 3 * 20 * n_sub
+        errs.append(np.max(np.abs(Z[:, 0] - x)))
+        balances.append(np.max(np.abs(e0 - stored - E[:, 0])) / e0)
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 2.7) and np.all(orders < 3.3), orders
+    b_orders = np.log2(np.array(balances[:-1]) / np.array(balances[1:]))
+    assert np.all(b_orders > 2.7), b_orders
+    assert 0.01 < balances[0] < 0.1 and balances[-1] < 1e-3, balances
+    _, _, st4, _, _, _ = _run(4)
+    assert st4[imex.STAT_FEVALS] == 1 + 4 * 20 * 4
+
+
+def test_ars232_stability_limit_on_the_imaginary_axis_is_rk3s():
+    # |R(iy)|² = 1 − y⁴/12 + y⁶/36 for RK3: stable up to y = √3
+    ae, _, b, _ = imex.SCHEMES["ars232"]
+    y = np.linspace(0.01, 2.5, 250)
+    r = np.array([imex.explicit_stability_limit(ae, b, v) for v in y])
+    assert abs(y[np.argmax(r > 1.0 + 1e-12)] - np.sqrt(3.0)) < 0.02
+    np.testing.assert_allclose(r, np.sqrt(1 - y**4 / 12 + y**6 / 36), rtol=1e-12)
