@@ -48,10 +48,20 @@ from numba import njit
 
 from railregen.config.full_vehicle import FullVehicleConfig
 from railregen.damper import layout as L
-from railregen.damper.kernel import damper_eval_inline
+from railregen.damper.kernel import damper_dispatch_inline
 from railregen.solver.colouring import coloured_jacobian
 from railregen.solver.explicit import integrate_explicit
-from railregen.solver.imex import integrate_imex
+from railregen.solver.imex import (
+    A_EXPLICIT,
+    A_EXPLICIT_232,
+    A_IMPLICIT,
+    A_IMPLICIT_232,
+    B_232,
+    C_232,
+    B,
+    C,
+    integrate_imex,
+)
 from railregen.solver.integrators import integrate_blocks
 from railregen.vehicle.vertical import rail_input, sparse_rows
 from railregen.vehicle.wheel_rail import wheelset_contact
@@ -545,7 +555,7 @@ def full_rhs(t, z, args, dz, y, contact_fn):
         o = doff[d]
         m = dnz[d]
         yd = y[base_out + d * L.NY:base_out + (d + 1) * L.NY]
-        damper_eval_inline(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
+        damper_dispatch_inline(dP[d], z[o:o + m], x, v, dz[o:o + m], yd)
         f = yd[L.Y_FORCE]
         for k in range(d_ptr[d], d_ptr[d + 1]):
             acc[d_idx[k]] -= d_val[k] * f
@@ -705,8 +715,13 @@ def integrate_full_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_max, m
 
 @njit(cache=True)
 def integrate_full_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
-                        imp_damper, dP, max_node_failures, tableau):
-    """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval`."""
+                        imp_damper, dP, max_node_failures, scheme):
+    """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval` with the pair
+    ``scheme`` (:data:`railregen.solver.imex.SCHEME_CODES`)."""
+    if scheme == 1:
+        return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
+                              n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
+                              (A_EXPLICIT_232, A_IMPLICIT_232, B_232, C_232))
     return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
                           n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
-                          tableau)
+                          (A_EXPLICIT, A_IMPLICIT, B, C))

@@ -387,7 +387,7 @@ def model_integrators(sysd: dict) -> solve.ModelIntegrators:
     if sysd["own_contact"]:
         return INTEGRATORS
     from railregen.solver.explicit import integrate_explicit
-    from railregen.solver.imex import integrate_imex
+    from railregen.solver.imex import SCHEMES, integrate_imex
     from railregen.solver.integrators import integrate_blocks
 
     rhs, jac = sysd["eval"], sysd["jacobian"]
@@ -399,7 +399,8 @@ def model_integrators(sysd: dict) -> solve.ModelIntegrators:
         return integrate_blocks(rhs, jac, args, z0, t, ny, 0, last, rtol, atol, h_max, 0,
                                 max_steps, n_head, off, size)
 
-    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails, tableau):
+    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails, scheme):
+        tableau = SCHEMES["ars232" if scheme == 1 else "ars343"]
         return integrate_imex(rhs, full_damper_motion, args, z0, t, ny, 0, last, n_sub, node,
                               omega, which, dP, fails, tableau)
 

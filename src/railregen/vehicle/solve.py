@@ -22,7 +22,7 @@ from railregen.config.scenario import Scenario
 from railregen.damper import layout as L
 from railregen.damper.kernel import imex_unsupported, node_slots
 from railregen.errors import RailregenInputError, RailregenRunError
-from railregen.solver.imex import SCHEMES
+from railregen.solver.imex import SCHEME_CODES
 from railregen.solver.integrators import MAX_STEPS_PER_S
 
 CHUNK_S = 1.0
@@ -291,7 +291,7 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
 
         def arguments(z, chunk):
             return (args, z, chunk, ny, last_power, n_sub, node, omega, which, dP,
-                    MAX_NODE_FAILURES, SCHEMES[sc.solver.scheme])
+                    MAX_NODE_FAILURES, SCHEME_CODES[sc.solver.scheme])
     else:
         raise RailregenInputError(f"solver.method = {method!r}: allowed: auto, imex, "
                                   f"reference, tr-bdf2, dopri5")

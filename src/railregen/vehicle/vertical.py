@@ -39,7 +39,17 @@ from railregen.config.vehicle import VehicleConfig
 from railregen.damper import layout as L
 from railregen.damper.kernel import damper_eval, damper_eval_inline, damper_stored_energy
 from railregen.solver.explicit import integrate_explicit
-from railregen.solver.imex import integrate_imex
+from railregen.solver.imex import (
+    A_EXPLICIT,
+    A_EXPLICIT_232,
+    A_IMPLICIT,
+    A_IMPLICIT_232,
+    B_232,
+    C_232,
+    B,
+    C,
+    integrate_imex,
+)
 from railregen.solver.integrators import integrate_blocks
 
 GRAVITY = 9.81
@@ -578,8 +588,13 @@ def integrate_vertical_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_ma
 
 @njit(cache=True)
 def integrate_vertical_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
-                            imp_damper, dP, max_node_failures, tableau):
-    """:func:`railregen.solver.imex.integrate_imex` on :func:`vertical_eval`."""
+                            imp_damper, dP, max_node_failures, scheme):
+    """:func:`railregen.solver.imex.integrate_imex` on :func:`vertical_eval` with the pair
+    ``scheme`` (:data:`railregen.solver.imex.SCHEME_CODES`)."""
+    if scheme == 1:
+        return integrate_imex(vertical_eval, vertical_motion, args, z0, t_out, ny, 0, power_last,
+                              n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
+                              (A_EXPLICIT_232, A_IMPLICIT_232, B_232, C_232))
     return integrate_imex(vertical_eval, vertical_motion, args, z0, t_out, ny, 0, power_last,
                           n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
-                          tableau)
+                          (A_EXPLICIT, A_IMPLICIT, B, C))
