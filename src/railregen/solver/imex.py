@@ -95,13 +95,6 @@ C_232 = np.array([0.0, GAMMA2, 1.0])
 SCHEMES = {"ars343": (A_EXPLICIT, A_IMPLICIT, B, C),
            "ars232": (A_EXPLICIT_232, A_IMPLICIT_232, B_232, C_232)}
 """IMEX pairs by name: ``(A_explicit, A_implicit, b, c)`` (:func:`integrate_imex`)."""
-SCHEME_CODES = {"ars343": 0, "ars232": 1}
-"""What the compiled per-model wrappers take to choose the pair. Each wrapper calls
-:func:`integrate_imex` once per pair with the module's arrays, which numba freezes as
-constants, so that the stage loops see constant coefficients and trip counts: passed in as
-run-time arrays instead, the 3-D model with 8 PSRDs ran 15 % slower (RTF 11.9 → 10.0)."""
-
-
 # slot of the stats vector that counts the line-node iterations (no Jacobians here)
 STAT_NODE_ITERATIONS = STAT_JACOBIANS
 

@@ -715,13 +715,20 @@ def integrate_full_tr_bdf2(args, z0, t_out, ny, power_last, rtol, atol, h_max, m
 
 @njit(cache=True)
 def integrate_full_imex(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
-                        imp_damper, dP, max_node_failures, scheme):
-    """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval` with the pair
-    ``scheme`` (:data:`railregen.solver.imex.SCHEME_CODES`)."""
-    if scheme == 1:
-        return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
-                              n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
-                              (A_EXPLICIT_232, A_IMPLICIT_232, B_232, C_232))
+                        imp_damper, dP, max_node_failures):
+    """:func:`railregen.solver.imex.integrate_imex` on :func:`full_eval`, ARS(3,4,3). One
+    compiled function per pair, its tableau the module's arrays (constants to numba: as
+    run-time arrays the 3-D model with 8 PSRDs ran 15 % slower, RTF 11.9 → 10.0); each is
+    compiled only when a run asks for it."""
     return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
                           n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
                           (A_EXPLICIT, A_IMPLICIT, B, C))
+
+
+@njit(cache=True)
+def integrate_full_imex_ars232(args, z0, t_out, ny, power_last, n_sub, imp_state, imp_omega,
+                               imp_damper, dP, max_node_failures):
+    """:func:`integrate_full_imex` with the pair ARS(2,3,2) (``solver.scheme: ars232``)."""
+    return integrate_imex(full_eval, full_damper_motion, args, z0, t_out, ny, 0, power_last,
+                          n_sub, imp_state, imp_omega, imp_damper, dP, max_node_failures,
+                          (A_EXPLICIT_232, A_IMPLICIT_232, B_232, C_232))

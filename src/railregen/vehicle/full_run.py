@@ -43,6 +43,7 @@ from railregen.vehicle.full import (
     full_jacobian,
     integrate_full_dopri5,
     integrate_full_imex,
+    integrate_full_imex_ars232,
     integrate_full_tr_bdf2,
     kernel_args,
     longitudinal_force,
@@ -373,7 +374,8 @@ def solver_method(sc: Scenario, sysd: dict) -> str:
 
 
 INTEGRATORS = solve.ModelIntegrators(dopri5=integrate_full_dopri5,
-                                     tr_bdf2=integrate_full_tr_bdf2, imex=integrate_full_imex)
+                                     tr_bdf2=integrate_full_tr_bdf2, imex=integrate_full_imex,
+                                     imex_ars232=integrate_full_imex_ars232)
 """The 3-D model's compiled integrators with its own wheel–rail element (cached on disk)."""
 
 ARGS_DAMPER_SLOT = 8
@@ -399,12 +401,16 @@ def model_integrators(sysd: dict) -> solve.ModelIntegrators:
         return integrate_blocks(rhs, jac, args, z0, t, ny, 0, last, rtol, atol, h_max, 0,
                                 max_steps, n_head, off, size)
 
-    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails, scheme):
-        tableau = SCHEMES["ars232" if scheme == 1 else "ars343"]
+    def imex(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails):
         return integrate_imex(rhs, full_damper_motion, args, z0, t, ny, 0, last, n_sub, node,
-                              omega, which, dP, fails, tableau)
+                              omega, which, dP, fails, SCHEMES["ars343"])
 
-    return solve.ModelIntegrators(dopri5=dopri5, tr_bdf2=tr_bdf2, imex=imex)
+    def imex_ars232(args, z0, t, ny, last, n_sub, node, omega, which, dP, fails):
+        return integrate_imex(rhs, full_damper_motion, args, z0, t, ny, 0, last, n_sub, node,
+                              omega, which, dP, fails, SCHEMES["ars232"])
+
+    return solve.ModelIntegrators(dopri5=dopri5, tr_bdf2=tr_bdf2, imex=imex,
+                                  imex_ars232=imex_ars232)
 
 
 def integrate_full(sc: Scenario, sysd: dict, t_out: np.ndarray, z0: np.ndarray | None = None,

@@ -49,6 +49,7 @@ from railregen.vehicle.vertical import (
     build_geometry,
     integrate_vertical_dopri5,
     integrate_vertical_imex,
+    integrate_vertical_imex_ars232,
     integrate_vertical_tr_bdf2,
     kernel_args,
     output_layout,
@@ -57,7 +58,8 @@ from railregen.vehicle.vertical import (
 
 INTEGRATORS = solve.ModelIntegrators(dopri5=integrate_vertical_dopri5,
                                      tr_bdf2=integrate_vertical_tr_bdf2,
-                                     imex=integrate_vertical_imex)
+                                     imex=integrate_vertical_imex,
+                                     imex_ars232=integrate_vertical_imex_ars232)
 """The vertical model's compiled integrators (cached on disk)."""
 
 ARGS_DAMPER_SLOT = 9

@@ -22,7 +22,6 @@ from railregen.config.scenario import Scenario
 from railregen.damper import layout as L
 from railregen.damper.kernel import imex_unsupported, node_slots
 from railregen.errors import RailregenInputError, RailregenRunError
-from railregen.solver.imex import SCHEME_CODES
 from railregen.solver.integrators import MAX_STEPS_PER_S
 
 CHUNK_S = 1.0
@@ -96,6 +95,7 @@ class ModelIntegrators:
     dopri5: Callable      # (args, z0, t, ny, last_power, rtol, atol, h_max, max_steps)
     tr_bdf2: Callable     # (... , h_max, max_steps, n_head, block_off, block_size)
     imex: Callable        # (args, z0, t, ny, last_power, n_sub, node, omega, damper, dP, fails)
+    imex_ars232: Callable  # the same with solver.scheme ars232
 
 
 def regenerative_present(sysd: dict) -> bool:
@@ -283,7 +283,7 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
                     step_guard(chunk), sysd["n_head"], sysd["damper_offsets"],
                     sysd["damper_sizes"])
     elif method == "imex":
-        fn = integrators.imex
+        fn = integrators.imex_ars232 if sc.solver.scheme == "ars232" else integrators.imex
         n_sub, step = imex_substeps(sc, stiffest)
         dP, node, omega, which = imex_setup(sc, sysd, step)
         i_dp = sysd["args_damper_slot"]
@@ -291,7 +291,7 @@ def integrate_in_chunks(sc: Scenario, sysd: dict, t_out: np.ndarray, integrators
 
         def arguments(z, chunk):
             return (args, z, chunk, ny, last_power, n_sub, node, omega, which, dP,
-                    MAX_NODE_FAILURES, SCHEME_CODES[sc.solver.scheme])
+                    MAX_NODE_FAILURES)
     else:
         raise RailregenInputError(f"solver.method = {method!r}: allowed: auto, imex, "
                                   f"reference, tr-bdf2, dopri5")
