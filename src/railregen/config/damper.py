@@ -269,7 +269,7 @@ def to_params(damper) -> np.ndarray:
     p[L.INDUCTANCE] = g.inductance
     p[L.R_INTERNAL] = g.internal_resistance
     p[L.R_LOAD] = g.load_resistance
-    return p
+    return L.derive(p)
 
 
 def quasi_static_damping(damper: RegenerativeDamper) -> tuple[float, float]:

@@ -6,6 +6,9 @@ from numba import njit
 
 from railregen.damper.elementary import tanh
 
+# 1/(2π), a product on the hot path where a division would cost several multiplications
+_INV_TWO_PI = 0.5 / math.pi
+
 
 @njit(cache=True)
 def motor_ideal_flow(omega, displacement):
@@ -15,7 +18,7 @@ def motor_ideal_flow(omega, displacement):
     30 (PD) and 18 (SD) "m³/rev": that is evidently cm³/rev (a 30 m³/rev motor would be the size
     of a house); the presets hold 30e-6 and 18e-6 m³/rev.
     """
-    return displacement * omega / (2.0 * math.pi)
+    return displacement * omega * _INV_TWO_PI
 
 
 @njit(cache=True)

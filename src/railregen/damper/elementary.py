@@ -16,7 +16,8 @@ out of the way. The versions here are plain arithmetic that numba compiles inlin
   real cube root", 1991; the constant of the FreeBSD/fdlibm ``cbrt``) and three steps of Halley's
   method for ``y³ = x``, ``y ← y·(y³ + 2x)/(2y³ + x)``, whose error cubes at each step
   (≈ 3 % → 1e-5 → 1e-15 → rounding). Zero, subnormal, negative, huge (> 1e300) and non-finite
-  arguments go to the library.
+  arguments go to the library. :func:`cbrt_fast` stops after two steps (relative error below
+  1e-14) where that is enough.
 
 Measured against the library on 10⁶ random arguments: largest relative deviation 4.4e-16 (tanh)
 and 7.9e-16 (cbrt), i.e. within two ulps; tests/unit/damper/test_elementary.py checks both.
@@ -71,14 +72,39 @@ def tanh(x):
     return math.copysign(1.0 - 2.0 / (math.exp(2.0 * a) + 1.0), x)
 
 
+@njit(inline="always")
+def _cbrt_halley(x, steps):
+    """Kahan's start and ``steps`` Halley steps for ``y³ = x`` (``x`` in the normal range)."""
+    y = _bits_float(_float_bits(x) // 3 + _CBRT_MAGIC)
+    for _ in range(steps):
+        # Halley's step y·(y³ + 2x)/(2y³ + x) as a correction, which cannot overflow
+        y3 = y * y * y
+        y += y * ((x - y3) / (y3 + y3 + x))
+    return y
+
+
 @njit(cache=True)
 def cbrt(x):
     """Real cube root of ``x`` within two ulps (module notes)."""
     if not (_CBRT_SMALLEST < x < _CBRT_LARGEST):
         return np.cbrt(x)
-    y = _bits_float(_float_bits(x) // 3 + _CBRT_MAGIC)
-    for _ in range(3):
-        # Halley's step y·(y³ + 2x)/(2y³ + x) as a correction, which cannot overflow
-        y3 = y * y * y
-        y += y * ((x - y3) / (y3 + y3 + x))
-    return y
+    return _cbrt_halley(x, 3)
+
+
+CBRT_FAST_RTOL = 1e-14
+"""Relative accuracy of :func:`cbrt_fast` (measured: 6.2e-15 at most)."""
+
+
+@njit(inline="always")
+def cbrt_fast(x):
+    """Real cube root of ``x`` within :data:`CBRT_FAST_RTOL` (two Halley steps, module notes).
+
+    For the check-valve inverse of the rectifier's open ports, on the damper's hot path: its
+    result is a pressure drop that the port solve corrects by Newton steps on the valve law
+    anyway, where 1e-14 of a few kPa is 1e-10 Pa. The third step of :func:`cbrt` costs a
+    division in the chain of dependent operations (13 ns per damper evaluation with both ports
+    open, issue 12).
+    """
+    if not (_CBRT_SMALLEST < x < _CBRT_LARGEST):
+        return np.cbrt(x)
+    return _cbrt_halley(x, 2)

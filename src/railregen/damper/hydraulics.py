@@ -17,7 +17,7 @@ import math
 
 from numba import njit
 
-from railregen.damper.elementary import cbrt
+from railregen.damper.elementary import cbrt_fast
 
 
 @njit(inline="always")
@@ -65,7 +65,14 @@ def softplus(y, width):
     library's ``log1p`` and without its call (the PSRD's accumulator sits this close to its empty
     stop for much of a vehicle run, where every line-node iteration evaluates this).
     """
-    r = y / width
+    return softplus_scaled(y, width, 1.0 / width)
+
+
+@njit(inline="always")
+def softplus_scaled(y, width, inv_width):
+    """:func:`softplus` with the reciprocal of the width given (``inv_width = 1/width``): a
+    product where the hot path would divide."""
+    r = y * inv_width
     if r > 40.0:
         return y, 1.0
     if r < -40.0:
@@ -176,6 +183,10 @@ def check_valve_inverse(flow, flow_coefficient, cracking_pressure, p_transition)
     return cracking_pressure + y
 
 
+_ONE_THIRD = 1.0 / 3.0
+_ONE_27TH = 1.0 / 27.0
+
+
 @njit(inline="always")
 def _valve_law_inverse(flow, flow_coefficient, p_transition):
     """``s = Q/C_cv``, the opening ``u`` and ``y = ΔP − P_crack`` that pass ``flow > 0``
@@ -185,11 +196,14 @@ def _valve_law_inverse(flow, flow_coefficient, p_transition):
     s2 = s * s
     u = math.sqrt(0.5 * s2 * (s2 + math.sqrt(s2 * s2 + 4.0 * a2)))
     # depressed cubic w³ + p·w + q = 0 with y = w + u/3, p = −u²/3, q = −2u³/27 − u·a²
-    half_q = u * u * u / 27.0 + 0.5 * u * a2  # = −q/2 > 0
+    # (the divisions by 3 and 27 as products with the rounded reciprocals: within an ulp, and
+    # a scalar division costs several multiplications' throughput on this latency-bound path)
+    u2_27 = u * u * _ONE_27TH
+    half_q = u * (u2_27 + 0.5 * a2)  # = −q/2 > 0
     # (q/2)² + (p/3)³ with the u⁶/729 terms cancelled analytically
-    disc = u * u * a2 * (u * u / 27.0 + 0.25 * a2)
-    big = cbrt(half_q + math.sqrt(disc))
-    return s, u, u / 3.0 + big + u * u / (9.0 * big)
+    disc = u * u * a2 * (u2_27 + 0.25 * a2)
+    big = cbrt_fast(half_q + math.sqrt(disc))
+    return s, u, u * _ONE_THIRD + big + u * u / (9.0 * big)
 
 
 @njit(inline="always")
@@ -206,8 +220,9 @@ def check_valve_inverse_slope(flow, flow_coefficient, cracking_pressure, p_trans
     s, u, y = _valve_law_inverse(flow, flow_coefficient, p_transition)
     y2 = y * y
     r_y = y2 + a2
-    slope = flow_coefficient * (0.5 * u * u + a2) * s / ((u * u + a2) * u) * (
-        y2 * y2 + 3.0 * a2 * y2) / (r_y * r_y)
+    # one division for the product of the two factors' quotients
+    slope = flow_coefficient * (0.5 * u * u + a2) * s * (y2 * y2 + 3.0 * a2 * y2) / (
+        (u * u + a2) * u * r_y * r_y)
     return cracking_pressure + y, slope
 
 
@@ -338,9 +353,11 @@ def spring_accumulator_state(volume, capacity, preload_gauge, compliance, stop_s
 
 
 @njit(cache=True)
-def _stop_blend_stiffness(volume, law_p, law_k, s, ds, width, preload_gauge, stop_stiffness):
-    """``dP/dV`` of :func:`_with_empty_stop` (``law_k = dP_law/ds``, ``ds/dV = ds·(1 − ds)/w``)."""
-    dds = ds * (1.0 - ds) / width
+def _stop_blend_stiffness(volume, law_p, law_k, s, ds, inv_width, preload_gauge,
+                          stop_stiffness):
+    """``dP/dV`` of :func:`_with_empty_stop` (``law_k = dP_law/ds``, ``ds/dV = ds·(1 − ds)/w``,
+    ``inv_width = 1/w``)."""
+    dds = ds * (1.0 - ds) * inv_width
     gap = volume - s
     return (law_k * ds * ds + law_p * dds - dds * (preload_gauge + stop_stiffness * gap)
             + (1.0 - ds) * (1.0 - ds) * stop_stiffness)
@@ -363,7 +380,8 @@ def gas_accumulator_stiffness(volume, capacity, preload_gauge, polytropic_expone
         lk = polytropic_exponent * (lp + atmospheric) / v_gas
     else:
         lk = 0.0  # clamped gas volume (see _gas_law)
-    return _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+    return _stop_blend_stiffness(volume, lp, lk, s, ds, 1.0 / width, preload_gauge,
+                                 stop_stiffness)
 
 
 @njit(cache=True)
@@ -373,42 +391,46 @@ def spring_accumulator_stiffness(volume, capacity, preload_gauge, compliance, st
     s, ds = softplus(volume, width)
     lp, _ = _spring_law(s, capacity, preload_gauge, compliance, stop_stiffness)
     lk = 1.0 / compliance if s <= capacity else stop_stiffness
-    return _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+    return _stop_blend_stiffness(volume, lp, lk, s, ds, 1.0 / width, preload_gauge,
+                                 stop_stiffness)
 
 
 @njit(inline="always")
 def gas_accumulator_pressure_stiffness(volume, capacity, preload_gauge, polytropic_exponent,
-                                       atmospheric, stop_stiffness):
+                                       atmospheric, stop_stiffness, width, inv_width):
     """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`gas_accumulator_state` in one pass.
 
     The same formulas as :func:`gas_accumulator_state` and :func:`gas_accumulator_stiffness`
     (one softplus and one power instead of two and four, no energy): the line node's pressure on
-    the IMEX integrator's hot path.
+    the IMEX integrator's hot path, which passes the stop blend's width
+    ``w = max(P_pre, 1e4 Pa)/K_stop`` and ``1/w`` (:data:`railregen.damper.layout.ACC_WIDTH`).
     """
-    width = max(preload_gauge, 1e4) / stop_stiffness
-    s, ds = softplus(volume, width)
+    s, ds = softplus_scaled(volume, width, inv_width)
     v_gas = max(capacity - s, 1e-6 * capacity)
     p_abs = (preload_gauge + atmospheric) * (capacity / v_gas) ** polytropic_exponent
     lp = p_abs - atmospheric
     lk = polytropic_exponent * p_abs / (capacity - s) if capacity - s > 1e-6 * capacity else 0.0
     gap = volume - s
     p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
-    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
+                                    stop_stiffness)
 
 
 @njit(inline="always")
-def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, compliance,
-                                          stop_stiffness):
+def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, inv_compliance,
+                                          stop_stiffness, width, inv_width):
     """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`spring_accumulator_state` in one pass (the
-    formulas of :func:`spring_accumulator_state` and :func:`spring_accumulator_stiffness`)."""
-    width = max(preload_gauge, 1e4) / stop_stiffness
-    s, ds = softplus(volume, width)
+    formulas of :func:`spring_accumulator_state` and :func:`spring_accumulator_stiffness`), with
+    the reciprocal of the compliance ``1/C_s`` and the stop blend's width and its reciprocal
+    given (:func:`gas_accumulator_pressure_stiffness`)."""
+    s, ds = softplus_scaled(volume, width, inv_width)
     if s <= capacity:
-        lp = preload_gauge + s / compliance
-        lk = 1.0 / compliance
+        lp = preload_gauge + s * inv_compliance
+        lk = inv_compliance
     else:
-        lp = preload_gauge + capacity / compliance + stop_stiffness * (s - capacity)
+        lp = preload_gauge + capacity * inv_compliance + stop_stiffness * (s - capacity)
         lk = stop_stiffness
     gap = volume - s
     p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
-    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, width, preload_gauge, stop_stiffness)
+    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
+                                    stop_stiffness)

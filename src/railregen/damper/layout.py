@@ -79,7 +79,43 @@ LINE_MODEL = 50
 # (railregen.solver.imex); 0 for every other solver. The stick band of the rectifier's force jump
 # at a velocity reversal is |v| < STICK_BAND·ΔF (regenerative.stick_band_half_width)
 STICK_BAND = 51    # h·g_dd/κ [m/(s·N)]: step × the damper's mobility / κ
-NP = 52
+# derived from the fields above (derive, called by config.damper.to_params): what the compiled
+# hot paths would otherwise divide by at every evaluation. A scalar division has several times
+# a multiplication's latency, and the line node's Newton iterations are chains of dependent
+# operations (issue 12: 7 of 11 divisions per iteration went this way)
+ACC_WIDTH = 52           # softplus width of the accumulator's empty-stop blend [m³]
+INV_ACC_WIDTH = 53       # 1/ACC_WIDTH
+INV_ACC_COMPLIANCE = 54  # 1/ACC_COMPLIANCE (0 without a spring accumulator)
+C_LINE = 55              # compliance of the high-pressure line V_LINE/BULK_LINE [m³/Pa]
+INV_P_LEAK_SCALE = 56    # 1/P_LEAK_SCALE
+INV_V_SEAL = 57          # 1/V_SEAL
+INV_INERTIA = 58         # 1/INERTIA (0 for a massless shaft)
+INV_INDUCTANCE = 59      # 1/INDUCTANCE (0 for an algebraic current)
+NP = 60
+
+
+
+def _reciprocal(x: float) -> float:
+    return 1.0 / x if x != 0.0 else 0.0
+
+
+def derive(p):
+    """Fill the derived slots (``ACC_WIDTH`` … ``INV_INDUCTANCE``) of a regenerative damper's
+    parameter vector from its physical fields, in place; returns ``p``. Any code that changes
+    one of those fields after :func:`railregen.config.damper.to_params` calls this again."""
+    if int(p[KIND]) != REGENERATIVE:
+        return p
+    width = max(p[ACC_PRELOAD], 1e4) / p[ACC_STOP] if p[ACC_STOP] > 0.0 else 0.0
+    p[ACC_WIDTH] = width
+    p[INV_ACC_WIDTH] = _reciprocal(width)
+    p[INV_ACC_COMPLIANCE] = _reciprocal(p[ACC_COMPLIANCE])
+    p[C_LINE] = p[V_LINE] / p[BULK_LINE] if p[BULK_LINE] > 0.0 else 0.0
+    p[INV_P_LEAK_SCALE] = _reciprocal(p[P_LEAK_SCALE])
+    p[INV_V_SEAL] = _reciprocal(p[V_SEAL])
+    p[INV_INERTIA] = _reciprocal(p[INERTIA])
+    p[INV_INDUCTANCE] = _reciprocal(p[INDUCTANCE])
+    return p
+
 
 # line formulations (p[LINE_MODEL])
 LINE_AUTO = 0

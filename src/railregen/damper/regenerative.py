@@ -73,7 +73,7 @@ def _port_residual(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak):
 OPEN_FLOW_FACTOR = 10.0
 
 
-@njit(cache=True)
+@njit(inline="always")
 def _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak):
     """Port pressure when one valve clearly conducts the prescribed flow ``q_fixed``.
 
@@ -310,16 +310,19 @@ def accumulator_stiffness(p, volume):
 
 @njit(cache=True)
 def accumulator_pressure_stiffness(p, volume):
-    """:func:`accumulator_state`'s pressure and :func:`accumulator_stiffness` in one pass."""
+    """:func:`accumulator_state`'s pressure and :func:`accumulator_stiffness` in one pass (with
+    the derived reciprocals of the parameter vector, :func:`railregen.damper.layout.derive`)."""
     kind = int(p[L.ACC_KIND])
     if kind == L.ACC_GAS:
         return gas_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
                                                   p[L.ACC_EXPONENT], p[L.P_ATM],
-                                                  p[L.ACC_STOP])
+                                                  p[L.ACC_STOP], p[L.ACC_WIDTH],
+                                                  p[L.INV_ACC_WIDTH])
     if kind == L.ACC_SPRING:
         return spring_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY],
-                                                     p[L.ACC_PRELOAD], p[L.ACC_COMPLIANCE],
-                                                     p[L.ACC_STOP])
+                                                     p[L.ACC_PRELOAD], p[L.INV_ACC_COMPLIANCE],
+                                                     p[L.ACC_STOP], p[L.ACC_WIDTH],
+                                                     p[L.INV_ACC_WIDTH])
     return 0.0, 0.0
 
 
@@ -359,8 +362,15 @@ def incompressible_bridge(p, v, p_line):
     r_pipe = p[L.R_PIPE]
     qa = -p[L.A_CAP] * v
     qb = p[L.A_ROD] * v
-    port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
-    port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+    if _bridge_is_open(p, v, p_line):
+        # both ports through one open valve (the usual case): the two closed forms inline, side
+        # by side, so that the processor overlaps their chains of roots and divisions (as
+        # separate calls they ran one after the other: 2 × 55 ns, issue 12)
+        port_a = _open_port_pressure(qa, p_line, c, crack, ptr, leak)
+        port_b = _open_port_pressure(qb, p_line, c, crack, ptr, leak)
+    else:
+        port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
+        port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
     return qa, qb, port_a, port_b
 
 
@@ -436,7 +446,7 @@ def node_storage(p, s):
     equation has one root. (In terms of ``V`` it need not: ``dV/dt = Q/(1 + C_line·dP/dV)``
     grows with ``V`` where the accumulator leaves its empty stop while filling.)
     """
-    c_line = p[L.V_LINE] / p[L.BULK_LINE]
+    c_line = p[L.C_LINE]
     if line_is_quasi_steady(p):
         p_line, k = accumulator_pressure_stiffness(p, s)
         return s + c_line * p_line, 1.0 + c_line * k, p_line, k
@@ -464,11 +474,11 @@ def bridge_node_flow(p, p_line, v, omega, guess_a, guess_b):
     port_b, ql_b, gl_b, gt_b = _port_root(guess_b, qb, 0.0, 0.0, p_line, c, crack, ptr, leak)
     q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
     q_motor = q_ideal + motor_leakage_flow(q_ideal, p_line, p[L.ETA_VOL], p[L.P_LEAK_SCALE])
-    th = tanh(p_line / p[L.P_LEAK_SCALE])
+    th = tanh(p_line * p[L.INV_P_LEAK_SCALE])
     sa = gl_a / (gl_a + gt_a)
     sb = gl_b / (gl_b + gt_b)
     dq_dp = -(gt_a * sa + gt_b * sb) - (
-        1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal) * (1.0 - th * th) / p[L.P_LEAK_SCALE]
+        1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal) * (1.0 - th * th) * p[L.INV_P_LEAK_SCALE]
     return ql_a + ql_b - q_motor, dq_dp, port_a, port_b, sa, sb
 
 
@@ -544,14 +554,18 @@ def solve_line_node(p, base, coef, guess, v, omega):
     the leakage, ~1e-6 of the flow; the stage's right-hand side then evaluates the bridge
     exactly). The root is checked to lie in that regime, else the full solve runs with the whole
     bridge at every iterate. Returns ``(s, W(s), iterations, converged)``.
+
+    ``W(s)`` and the line pressure at the returned ``s`` come from the last iterate's storage
+    and its slopes, ``W + W'·Δs`` (:func:`_node_newton`): the error ``W''·Δs²/2``, with the
+    last step ``|Δs|·dP/ds`` below :data:`NODE_TOL_PA`, is of the order of the root's own
+    Newton error, and the storage is not evaluated once more at the root (one accumulator law
+    fewer per solve: 186 → 150 ns with the bridge open, issue 12).
     """
-    s, n_iter, converged, fast = _node_newton(p, base, coef, guess, v, omega, True)
-    w, _, pl, _ = node_storage(p, s)
+    s, w, pl, n_iter, converged, fast = _node_newton(p, base, coef, guess, v, omega, True)
     if fast and not _bridge_is_open(p, v, pl):
         # the root left the open-bridge regime: solve again with the whole bridge
-        s, n_full, converged, _ = _node_newton(p, base, coef, guess, v, omega, False)
+        s, w, pl, n_full, converged, _ = _node_newton(p, base, coef, guess, v, omega, False)
         n_iter += n_full
-        w, _, _, _ = node_storage(p, s)
     return s, w, n_iter, converged
 
 
@@ -560,11 +574,12 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
     """The iterations of :func:`solve_line_node`. With ``try_open_bridge`` the bridge regime
     is decided at the guess (its pressure from the first iterate's storage): the net inflow
     from the closed-form open bridge where it is open, else from the whole bridge at every
-    iterate (any regime). Returns ``(s, iterations, converged, open_bridge_used)``."""
+    iterate (any regime). Returns ``(s, W, p_line, iterations, converged, open_bridge_used)``,
+    ``W`` and ``p_line`` at ``s`` to first order from the last iterate (:func:`solve_line_node`)."""
     leak = p[L.CV_LEAK]
     q_ideal = motor_ideal_flow(omega, p[L.DISPLACEMENT])
     eps = (1.0 / p[L.ETA_VOL] - 1.0) * abs(q_ideal)
-    ps = p[L.P_LEAK_SCALE]
+    inv_ps = p[L.INV_P_LEAK_SCALE]
     q_disp = (p[L.A_ROD] if v > 0.0 else p[L.A_CAP]) * abs(v) - 2.0 * leak * p[L.CV_CRACK]
     c = p[L.CV_COEFF]
     crack = p[L.CV_CRACK]
@@ -587,10 +602,9 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
         if n_iter == 1 and try_open_bridge:
             open_bridge = _bridge_is_open(p, v, pl)
         if open_bridge:
-            u = pl / ps
-            th = tanh(u)
+            th = tanh(pl * inv_ps)
             q = q_disp - 2.0 * leak * pl - q_ideal - eps * th
-            dq = -2.0 * leak - eps * (1.0 - th * th) / ps
+            dq = -2.0 * leak - eps * (1.0 - th * th) * inv_ps
         else:
             if pl_ports == pl_ports:
                 # the last iterate's port solution carried to this line pressure
@@ -609,7 +623,7 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
             lo = s
             r_lo = r
         else:
-            return s, n_iter, True, open_bridge
+            return s, w, pl, n_iter, True, open_bridge
         # Newton with the exact slope (the bridge's by implicit differentiation, the
         # accumulator's of its smoothed stop; secants instead, tried earlier, cycled in
         # suction: 6.6 iterations there against 4.3, measured on vehicle states). Where it
@@ -631,15 +645,19 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
                 # no bracket yet: step out, twice as far as Newton pointed
                 step = max(2.0 * abs(s_new - s), 1e-12 * (1.0 + abs(s)))
                 s_new = s + step if s_new > s else s - step
-        move = abs(s_new - s) * k
+        ds = s_new - s
+        move = abs(ds) * k
         dx_before_last = dx_last
-        dx_last = s_new - s
+        dx_last = ds
         s_prev = s
         r_prev = r
         s = s_new
+        # the storage at the new iterate to first order (the root's: solve_line_node)
+        w += dw * ds
+        pl += k * ds
         if move < NODE_TOL_PA or abs(s - s_prev) <= 1e-15 * abs(s):
-            return s, n_iter, True, open_bridge
-    return s, NODE_MAXIT, False, open_bridge
+            return s, w, pl, n_iter, True, open_bridge
+    return s, w, pl, NODE_MAXIT, False, open_bridge
 
 
 @njit(cache=True)
@@ -743,7 +761,7 @@ def regenerative_eval(p, z, x, v, dz, y):
         omega = solve_quasistatic_speed(p, p_line, current_fixed)
     if p[L.INDUCTANCE] > 0.0:
         current = z[i_i]
-        dz[i_i] = (p[L.K_EMF] * omega - current * r_total) / p[L.INDUCTANCE]
+        dz[i_i] = (p[L.K_EMF] * omega - current * r_total) * p[L.INV_INDUCTANCE]
     else:
         current = p[L.K_EMF] * omega / r_total
         dz[i_i] = 0.0
@@ -751,16 +769,16 @@ def regenerative_eval(p, z, x, v, dz, y):
     q_leak = motor_leakage_flow(q_ideal, p_line, p[L.ETA_VOL], p[L.P_LEAK_SCALE])
     q_motor = q_ideal + q_leak
     p_eff = p_line - p[L.F_HM] * q_ideal
-    t_ideal = p[L.DISPLACEMENT] * p_eff / (2.0 * math.pi)
+    t_ideal = p[L.DISPLACEMENT] * p_eff * (0.5 / math.pi)
     t_motor = motor_torque(t_ideal, omega, p[L.ETA_MECH])
     t_fric = friction_torque(omega, p[L.T_FRICTION], p[L.W_FRICTION], p[L.B_VISCOUS])
     if p[L.INERTIA] > 0.0:
-        dz[i_w] = (t_motor - p[L.K_TORQUE] * current - t_fric) / p[L.INERTIA]
+        dz[i_w] = (t_motor - p[L.K_TORQUE] * current - t_fric) * p[L.INV_INERTIA]
     else:
         dz[i_w] = 0.0
 
     # --- high-pressure line and accumulator ----------------------------------------------------
-    c_line = p[L.V_LINE] / p[L.BULK_LINE]
+    c_line = p[L.C_LINE]
     q_acc = 0.0
     p_acc = 0.0
     loss_port = 0.0
@@ -779,7 +797,7 @@ def regenerative_eval(p, z, x, v, dz, y):
         dz[L.S_P_LINE] = (q_delivered - q_motor - q_acc) / c_line
 
     # --- force and power accounting -------------------------------------------------------------
-    f_seal = p[L.F_SEAL] * tanh(v / p[L.V_SEAL])
+    f_seal = p[L.F_SEAL] * tanh(v * p[L.INV_V_SEAL])
     force = pb * a_b - pa * a_a + f_seal
     if p[L.STICK_BAND] > 0.0:
         # partitioned (IMEX) formulation: the force jump at the velocity reversal becomes the

@@ -186,7 +186,6 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
     for m in range(ni):
         is_imp[imp_state[m]] = True
     w_n = np.zeros(ni)                  # the nodes' stored oil at the step's start
-    w_last = np.zeros(ni)               # ... at the last stage
     Q = np.zeros((n_st, ni))            # their net inflow dW/dt at each stage
     t = t_out[0]
     sys_eval(t, z, args, K[0], y)
@@ -230,10 +229,8 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
                     val, w_s, it, ok = damper_node_solve(dP[d], base, coef, guess, vs[d],
                                                          zs[imp_omega[m]])
                     zs[i] = val
-                    # the stage's net inflow from its stage value (W = base + coef·Q), and the
-                    # stored oil at the step's end: the last stage's (stiffly accurate)
+                    # the stage's net inflow from its stage value (W = base + coef·Q)
                     Q[st, m] = (w_s - base) / coef
-                    w_last[m] = w_s
                     stats[STAT_NODE_ITERATIONS] += it
                     if not ok:
                         stats[STAT_NEWTON_FAILURES] += 1
@@ -259,8 +256,12 @@ def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_las
                 for j in range(1, n_st):
                     acc += b_exp[j] * P[j, i]
                 e[i] += h * acc
+            # the stored oil at the new state, evaluated: the node solve returns it to first
+            # order from its last iterate (solve_line_node), the stiffly accurate step's value
+            # to that order; evaluated here once per step and damper, a run restarted from any
+            # state (the chunks of a long run) continues exactly as the unbroken run
             for m in range(ni):
-                w_n[m] = w_last[m]
+                w_n[m], _ = damper_node_storage(dP[imp_damper[m]], z[imp_state[m]])
             stats[STAT_STEPS] += 1
             if s == n_sub - 1:
                 sys_eval(t_out[k + 1], z, args, K[0], y)

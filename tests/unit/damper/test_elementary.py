@@ -12,7 +12,14 @@ import numpy as np
 import pytest
 from numba import njit
 
-from railregen.damper.elementary import TANH_LIBRARY_BELOW, TANH_SATURATION, cbrt, tanh
+from railregen.damper.elementary import (
+    CBRT_FAST_RTOL,
+    TANH_LIBRARY_BELOW,
+    TANH_SATURATION,
+    cbrt,
+    cbrt_fast,
+    tanh,
+)
 from railregen.damper.hydraulics import _SOFTPLUS_SERIES, softplus
 
 ULP_BOUND = 4 * np.finfo(float).eps  # a few ulps, relative
@@ -24,6 +31,15 @@ def _max_rel_cbrt(xs):
     for x in xs:
         r = np.cbrt(x)
         worst = max(worst, abs(cbrt(x) - r) / abs(r))
+    return worst
+
+
+@njit
+def _max_rel_cbrt_fast(xs):
+    worst = 0.0
+    for x in xs:
+        r = np.cbrt(x)
+        worst = max(worst, abs(cbrt_fast(x) - r) / abs(r))
     return worst
 
 
@@ -44,6 +60,18 @@ def test_cbrt_agrees_with_the_library_over_the_double_range():
                       1 - 1e-16, 1 + 2e-16])
     assert _max_rel_cbrt(np.concatenate([xs, edges])) < ULP_BOUND
     assert cbrt(8.0) == 2.0 and cbrt(27.0) == 3.0 and cbrt(1e-300) == np.cbrt(1e-300)
+
+
+def test_cbrt_fast_is_within_its_stated_accuracy_and_two_steps_are_needed():
+    # two Halley steps from Kahan's start: each step cubes the relative error (~3 % -> ~3e-5
+    # -> ~3e-14), so the bound holds and is not loose by orders (one step would give ~1e-5)
+    rng = np.random.default_rng(14)
+    xs = np.concatenate([np.exp(rng.uniform(math.log(1e-290), math.log(1e300), 400_000)),
+                         rng.uniform(0.5, 8.0, 400_000)])
+    worst = _max_rel_cbrt_fast(xs)
+    assert worst < CBRT_FAST_RTOL
+    assert worst > ULP_BOUND  # it is the two-step variant, not the full cbrt
+    assert cbrt_fast(0.0) == 0.0 and math.isnan(cbrt_fast(math.nan))
 
 
 def test_cbrt_keeps_the_library_special_values():
@@ -75,7 +103,7 @@ def test_softplus_equals_the_log1p_form(r):
     checked here against the direct form where that does not overflow)."""
     width = 3.7e-9
     y = r * width
-    r = y / width  # the ratio the function sees, rounded
+    r = y * (1.0 / width)  # the ratio the function sees, rounded (it multiplies by 1/width)
     s, ds = softplus(y, width)
     if r > 0:
         ref = y + width * math.log1p(math.exp(-r))
