@@ -15,9 +15,10 @@ the regenerative kernel's own helpers as well cost 6 s more for no further gain)
 
 import math
 
+import numpy as np
 from numba import njit
 
-from railregen.damper.elementary import cbrt_fast
+from railregen.damper.elementary import _float_bits, cbrt_fast
 
 
 @njit(inline="always")
@@ -45,6 +46,8 @@ def regularised_sqrt(dp, p_transition):
     return dp / math.sqrt(math.sqrt(dp * dp + p_transition * p_transition))
 
 
+# above this y/width the softplus is y itself, exactly (below its negative, width·e^{y/width})
+SOFTPLUS_LINEAR_ABOVE = 40.0
 # beyond this |y/width| the softplus takes ln(1 + e) for e = exp(−|y/width|) < 1.01e-4 from its
 # series to e⁴ (truncation e⁵/5: below 2e-17 of the result), saving the library's log1p
 _SOFTPLUS_SERIES = 9.2
@@ -73,9 +76,9 @@ def softplus_scaled(y, width, inv_width):
     """:func:`softplus` with the reciprocal of the width given (``inv_width = 1/width``): a
     product where the hot path would divide."""
     r = y * inv_width
-    if r > 40.0:
+    if r > SOFTPLUS_LINEAR_ABOVE:
         return y, 1.0
-    if r < -40.0:
+    if r < -SOFTPLUS_LINEAR_ABOVE:
         e = math.exp(r)
         return width * e, e
     if r > _SOFTPLUS_SERIES:
@@ -224,6 +227,93 @@ def check_valve_inverse_slope(flow, flow_coefficient, cracking_pressure, p_trans
     slope = flow_coefficient * (0.5 * u * u + a2) * s * (y2 * y2 + 3.0 * a2 * y2) / (
         (u * u + a2) * u * r_y * r_y)
     return cracking_pressure + y, slope
+
+
+# --- the valve inverse from a table ---------------------------------------------------------------
+# The check-valve law without leakage has one shape for every valve: with ``a = p_transition``,
+# ``y = a·Y(σ)`` for ``σ = Q/(C_cv·√a)``, where ``Y`` inverts ``σ = U/(U² + 1)^{1/4}``,
+# ``U = Y³/(Y² + 1)`` (the regularised square root and the opening of check_valve_flow scaled by
+# ``a``). So one table of ``Y`` serves all valves: cubic Hermite segments between knots
+# ``σ_k = 2^e·(1 + j/64)``, found from the float's bits (exponent and top 6 mantissa bits, no
+# logarithm), values and slopes at the knots from the closed form. Relative error of ``Y``
+# below 4e-10 (measured: 2.5e-10; of ``dY/dσ`` 9e-8), tested; outside ``[2^-12, 2^12)`` the
+# closed form.
+_INV_TABLE_BITS = 6
+_INV_TABLE_OCTAVES = (-12, 12)
+_INV_SHIFT = 52 - _INV_TABLE_BITS
+_INV_MASK = (1 << _INV_SHIFT) - 1
+_INV_FRACTION = 2.0 ** -_INV_SHIFT
+_INV_SIGMA_LO = 2.0 ** _INV_TABLE_OCTAVES[0]
+_INV_SIGMA_HI = 2.0 ** _INV_TABLE_OCTAVES[1]
+_INV_BITS_LO = int(np.array(_INV_SIGMA_LO).view(np.int64))
+
+
+def _unit_valve_inverse(sigma):
+    """``Y(σ)`` and ``dY/dσ`` of the unit valve (a = 1), closed form (_valve_law_inverse)."""
+    s2 = sigma * sigma
+    u = np.sqrt(0.5 * s2 * (s2 + np.sqrt(s2 * s2 + 4.0)))
+    half_q = u * (u * u / 27.0 + 0.5)
+    disc = u * u * (u * u / 27.0 + 0.25)
+    big = np.cbrt(half_q + np.sqrt(disc))
+    y = u / 3.0 + big + u * u / (9.0 * big)
+    dsigma_du = (0.5 * u * u + 1.0) / (u * u + 1.0) ** 1.25
+    du_dy = (y**4 + 3.0 * y * y) / (y * y + 1.0) ** 2
+    return y, 1.0 / (dsigma_du * du_dy)
+
+
+def _valve_inverse_table():
+    """Rows ``[Y_k, Y_k+1, w·Y'_k, w·Y'_k+1]`` per segment of width ``w``, and ``1/w``."""
+    lo, hi = _INV_TABLE_OCTAVES
+    n = (hi - lo) << _INV_TABLE_BITS
+    k = np.arange(n + 1)
+    knots = np.ldexp(1.0 + (k % (1 << _INV_TABLE_BITS)) / float(1 << _INV_TABLE_BITS),
+                     lo + (k >> _INV_TABLE_BITS))
+    y, dy = _unit_valve_inverse(knots)
+    w = np.diff(knots)
+    table = np.column_stack([y[:-1], y[1:], w * dy[:-1], w * dy[1:]])
+    return np.ascontiguousarray(table), 1.0 / w
+
+
+_INV_TABLE, _INV_TABLE_INV_WIDTH = _valve_inverse_table()
+
+
+@njit(inline="always")
+def unit_valve_inverse_tabulated(sigma):
+    """``Y(σ)`` and ``dY/dσ`` of the unit valve from the table, for ``2^-12 ≤ σ < 2^12``
+    (module notes above :func:`check_valve_inverse_slope_tabulated`)."""
+    bits = _float_bits(sigma)
+    k = (bits - _INV_BITS_LO) >> _INV_SHIFT
+    t = (bits & _INV_MASK) * _INV_FRACTION  # position within the segment, exact
+    y0 = _INV_TABLE[k, 0]
+    y1 = _INV_TABLE[k, 1]
+    d0 = _INV_TABLE[k, 2]
+    d1 = _INV_TABLE[k, 3]
+    t2 = t * t
+    t3 = t2 * t
+    dy = y1 - y0
+    y = y0 + t * d0 + t2 * (3.0 * dy - 2.0 * d0 - d1) + t3 * (d0 + d1 - 2.0 * dy)
+    slope = (d0 + 2.0 * t * (3.0 * dy - 2.0 * d0 - d1) + 3.0 * t2 * (d0 + d1 - 2.0 * dy)) * \
+        _INV_TABLE_INV_WIDTH[k]
+    return y, slope
+
+
+@njit(inline="always")
+def check_valve_inverse_slope_tabulated(flow, flow_coefficient, cracking_pressure,
+                                        p_transition, sigma_per_flow):
+    """:func:`check_valve_inverse_slope` from the unit valve's table: the drop
+    ``P_crack + a·Y(σ)`` with ``σ = Q·sigma_per_flow`` (``sigma_per_flow = 1/(C_cv·√a)``,
+    ``a = p_transition``) and the law's slope ``dQ/dΔP = 1/(sigma_per_flow·a·Y'(σ))``;
+    the closed form outside the table. Within 4e-10 of the closed form's drop beyond
+    cracking (1e-4 Pa at 3 bar), at a fraction of its cost: the closed form is a chain of
+    three square roots, a cube root and four divisions (≈ 50 ns), the table a lookup and a
+    cubic (issue 12). ``flow > 0``.
+    """
+    sigma = flow * sigma_per_flow
+    if not (_INV_SIGMA_LO <= sigma < _INV_SIGMA_HI):
+        return check_valve_inverse_slope(flow, flow_coefficient, cracking_pressure,
+                                         p_transition)
+    y, dy = unit_valve_inverse_tabulated(sigma)
+    return cracking_pressure + p_transition * y, 1.0 / (sigma_per_flow * p_transition * dy)
 
 
 @njit(cache=True)
@@ -396,6 +486,20 @@ def spring_accumulator_stiffness(volume, capacity, preload_gauge, compliance, st
 
 
 @njit(inline="always")
+def _stop_blend_curvature(volume, law_p, law_k, law_k2, s, ds, inv_width, preload_gauge,
+                          stop_stiffness):
+    """``d²P/dV²`` of :func:`_with_empty_stop`: with ``σ = ds``, ``σ' = σ(1 − σ)/w``,
+    ``σ'' = σ'(1 − 2σ)/w`` and the law's ``L, L', L''`` at ``s``,
+    ``P'' = L''σ³ + 3L'σσ' + σ''·(L − P_pre − K_stop·(V − s)) − 3K_stop·σ'(1 − σ)`` (the
+    derivative of :func:`_stop_blend_stiffness`)."""
+    d1 = ds * (1.0 - ds) * inv_width
+    d2 = d1 * (1.0 - 2.0 * ds) * inv_width
+    return (law_k2 * ds * ds * ds + 3.0 * law_k * ds * d1
+            + d2 * (law_p - preload_gauge - stop_stiffness * (volume - s))
+            - 3.0 * stop_stiffness * d1 * (1.0 - ds))
+
+
+@njit(inline="always")
 def gas_accumulator_pressure_stiffness(volume, capacity, preload_gauge, polytropic_exponent,
                                        atmospheric, stop_stiffness, width, inv_width):
     """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`gas_accumulator_state` in one pass.
@@ -405,15 +509,33 @@ def gas_accumulator_pressure_stiffness(volume, capacity, preload_gauge, polytrop
     the IMEX integrator's hot path, which passes the stop blend's width
     ``w = max(P_pre, 1e4 Pa)/K_stop`` and ``1/w`` (:data:`railregen.damper.layout.ACC_WIDTH`).
     """
+    p, k, _ = gas_accumulator_pressure_stiffness_curvature(
+        volume, capacity, preload_gauge, polytropic_exponent, atmospheric, stop_stiffness,
+        width, inv_width)
+    return p, k
+
+
+@njit(inline="always")
+def gas_accumulator_pressure_stiffness_curvature(volume, capacity, preload_gauge,
+                                                 polytropic_exponent, atmospheric,
+                                                 stop_stiffness, width, inv_width):
+    """:func:`gas_accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] (the polytropic law's
+    ``L'' = (n + 1)·L'/(V_ac − s)``, blended with the stop, :func:`_stop_blend_curvature`)."""
     s, ds = softplus_scaled(volume, width, inv_width)
     v_gas = max(capacity - s, 1e-6 * capacity)
     p_abs = (preload_gauge + atmospheric) * (capacity / v_gas) ** polytropic_exponent
     lp = p_abs - atmospheric
-    lk = polytropic_exponent * p_abs / (capacity - s) if capacity - s > 1e-6 * capacity else 0.0
+    if capacity - s > 1e-6 * capacity:
+        lk = polytropic_exponent * p_abs / (capacity - s)
+        lk2 = (polytropic_exponent + 1.0) * lk / (capacity - s)
+    else:
+        lk = lk2 = 0.0
     gap = volume - s
     p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
-    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
-                                    stop_stiffness)
+    return (p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
+                                     stop_stiffness),
+            _stop_blend_curvature(volume, lp, lk, lk2, s, ds, inv_width, preload_gauge,
+                                  stop_stiffness))
 
 
 @njit(inline="always")
@@ -423,6 +545,17 @@ def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, inv_c
     formulas of :func:`spring_accumulator_state` and :func:`spring_accumulator_stiffness`), with
     the reciprocal of the compliance ``1/C_s`` and the stop blend's width and its reciprocal
     given (:func:`gas_accumulator_pressure_stiffness`)."""
+    p, k, _ = spring_accumulator_pressure_stiffness_curvature(
+        volume, capacity, preload_gauge, inv_compliance, stop_stiffness, width, inv_width)
+    return p, k
+
+
+@njit(inline="always")
+def spring_accumulator_pressure_stiffness_curvature(volume, capacity, preload_gauge,
+                                                    inv_compliance, stop_stiffness, width,
+                                                    inv_width):
+    """:func:`spring_accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] (the linear law's
+    ``L'' = 0`` on either side of the full stop, blended with the empty stop)."""
     s, ds = softplus_scaled(volume, width, inv_width)
     if s <= capacity:
         lp = preload_gauge + s * inv_compliance
@@ -432,5 +565,7 @@ def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, inv_c
         lk = stop_stiffness
     gap = volume - s
     p = lp * ds + (1.0 - ds) * (preload_gauge + stop_stiffness * gap)
-    return p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
-                                    stop_stiffness)
+    return (p, _stop_blend_stiffness(volume, lp, lk, s, ds, inv_width, preload_gauge,
+                                     stop_stiffness),
+            _stop_blend_curvature(volume, lp, lk, 0.0, s, ds, inv_width, preload_gauge,
+                                  stop_stiffness))

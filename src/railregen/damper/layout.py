@@ -91,7 +91,8 @@ INV_P_LEAK_SCALE = 56    # 1/P_LEAK_SCALE
 INV_V_SEAL = 57          # 1/V_SEAL
 INV_INERTIA = 58         # 1/INERTIA (0 for a massless shaft)
 INV_INDUCTANCE = 59      # 1/INDUCTANCE (0 for an algebraic current)
-NP = 60
+CV_SIGMA_PER_FLOW = 60   # 1/(CV_COEFF·√CV_PTRANS): the tabulated valve inverse's argument per flow
+NP = 61
 
 
 
@@ -100,7 +101,7 @@ def _reciprocal(x: float) -> float:
 
 
 def derive(p):
-    """Fill the derived slots (``ACC_WIDTH`` … ``INV_INDUCTANCE``) of a regenerative damper's
+    """Fill the derived slots (``ACC_WIDTH`` … ``CV_SIGMA_PER_FLOW``) of a regenerative damper's
     parameter vector from its physical fields, in place; returns ``p``. Any code that changes
     one of those fields after :func:`railregen.config.damper.to_params` calls this again."""
     if int(p[KIND]) != REGENERATIVE:
@@ -114,6 +115,7 @@ def derive(p):
     p[INV_V_SEAL] = _reciprocal(p[V_SEAL])
     p[INV_INERTIA] = _reciprocal(p[INERTIA])
     p[INV_INDUCTANCE] = _reciprocal(p[INDUCTANCE])
+    p[CV_SIGMA_PER_FLOW] = _reciprocal(p[CV_COEFF] * p[CV_PTRANS] ** 0.5)
     return p
 
 

@@ -39,15 +39,18 @@ from railregen.damper.electrics import (
 )
 from railregen.damper.elementary import tanh
 from railregen.damper.hydraulics import (
+    SOFTPLUS_LINEAR_ABOVE,
     check_valve_flow,
     check_valve_flow_and_slope,
     check_valve_inverse,
-    check_valve_inverse_slope,
+    check_valve_inverse_slope_tabulated,
     gas_accumulator_pressure_stiffness,
+    gas_accumulator_pressure_stiffness_curvature,
     gas_accumulator_state,
     gas_accumulator_stiffness,
     regularised_sqrt,
     spring_accumulator_pressure_stiffness,
+    spring_accumulator_pressure_stiffness_curvature,
     spring_accumulator_state,
     spring_accumulator_stiffness,
 )
@@ -74,24 +77,26 @@ OPEN_FLOW_FACTOR = 10.0
 
 
 @njit(inline="always")
-def _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak):
+def _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak, sigma_per_flow):
     """Port pressure when one valve clearly conducts the prescribed flow ``q_fixed``.
 
     With ``q > 0`` the line valve carries it (the tank valve is closed, ``p > 0``), with ``q < 0``
     the tank valve; in both cases the balance of the conducting valve's law with the two valves'
     leakage is ``h(ΔP) = C_cv·R(O(ΔP − P_crack)) + g_leak·(p_line + 2ΔP) − |q| = 0`` for its
-    pressure drop ``ΔP`` (``ΔP = p − p_line``, resp. ``−p``). The closed-form inverse
-    (:func:`check_valve_inverse_slope`, with the law's slope there) solves it without the
-    leakage; Newton steps on ``h`` add the leakage (the first needs only that slope: the valve
-    part of ``h`` vanishes at the inverse). The leakage shifts ``ΔP`` by
-    ``δ = g_leak·(p_line + 2ΔP)/h'`` (up to a few hundred Pa where a wide open valve is soft);
+    pressure drop ``ΔP`` (``ΔP = p − p_line``, resp. ``−p``). The valve law's inverse, from
+    the unit valve's table (:func:`check_valve_inverse_slope_tabulated`, within 4e-10 of the
+    closed form's drop, 1e-4 Pa at 3 bar; ``sigma_per_flow = 1/(C_cv·√P_trans)``), with the
+    law's slope there, solves it without the leakage; Newton steps on ``h`` add the leakage (the
+    first needs only that slope: the valve part of ``h`` vanishes at the inverse). The leakage
+    shifts ``ΔP`` by ``δ = g_leak·(p_line + 2ΔP)/h'`` (up to a few hundred Pa where a wide open
+    valve is soft);
     each step squares the relative error ``δ·h''/h'``: the second step is taken where the first
     leaves more than 1e-3 Pa (tested against a bracketed root). This replaced three closed-form
     inversions (two fixed-point passes): the same root at 40 % of the cost, and the one-pass
     slope and the skipped second step save another 30 % (issue 12).
     """
     qa = abs(q_fixed)
-    dp, g_open = check_valve_inverse_slope(qa, c, crack, ptr)
+    dp, g_open = check_valve_inverse_slope_tabulated(qa, c, crack, ptr, sigma_per_flow)
     # h' = slope of the open valve (with its leakage) + the closed valve's leakage
     step = leak * (p_line + 2.0 * dp) / (g_open + 2.0 * leak)
     dp -= step
@@ -126,7 +131,8 @@ def solve_port_pressure(q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak)
             and abs(q_fixed) > OPEN_FLOW_FACTOR * leak * (abs(p_line) + 2.0 * (crack + ptr))):
         # one valve carries the flow; the port's other valve stays shut for p_line ≥ −P_crack
         # (its drop is −p_line minus the open valve's, at most 0 below cracking)
-        return _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak)
+        return _open_port_pressure(q_fixed, p_line, c, crack, ptr, leak,
+                                   1.0 / (c * math.sqrt(ptr)))
     # initial guess: the law of the valve that carries the flow, inverted in closed form (exact
     # but for the leakage), so that Newton converges in one or two steps
     if q_fixed == q_fixed:
@@ -202,6 +208,35 @@ def illinois_step(lo, hi, f_lo, f_hi, moved_lo, side):
 PORT_TOL_PA = 1e-3
 
 
+@njit(inline="always")
+def _newton_step_final(step, p, p_line, crack):
+    """Whether the Newton step ``step`` from ``p`` lands within :data:`PORT_TOL_PA` of a
+    port's root, so that no residual need be evaluated after it (:func:`_port_root`).
+
+    The port's residual is ``g(p) = q + Q(−p) − Q(p − p_line)``; where a valve is open with
+    ``y`` its drop beyond cracking, ``|Q''| ≤ (2/y)·Q'`` (:func:`_open_port_pressure`), and a
+    closed valve's leakage is linear, so ``|g''/g'| ≤ 2/y_open`` (the smaller open drop) and
+    Newton leaves an error of at most ``|g''/(2g')|·step² ≤ step²/y_open`` (with both shut the
+    residual is linear and the step exact). That bound holds while the step stays clear of both
+    valves' cracking points (within half the distance to the nearer one). Skipping the
+    confirming evaluation saves one port residual of about three in the line's suction regime:
+    suction node solves 972 → 841 ns, evaluations 389 → 336 ns (issue 12).
+    """
+    y_tank = -p - crack
+    y_line = p - p_line - crack
+    if abs(step) >= 0.5 * min(abs(y_tank), abs(y_line)):
+        return False
+    if y_tank > 0.0 and y_line > 0.0:
+        y_open = min(y_tank, y_line)
+    elif y_tank > 0.0:
+        y_open = y_tank
+    elif y_line > 0.0:
+        y_open = y_line
+    else:
+        return True  # both shut: the residual is linear (leakage, pipe) and Newton exact
+    return step * step <= PORT_TOL_PA * y_open
+
+
 @njit(cache=True)
 def _port_root(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak):
     """The iterations of :func:`solve_port_pressure` from the start ``p``: returns the root, the
@@ -226,10 +261,12 @@ def _port_root(p, q_fixed, p_chamber, r_pipe, p_line, c, crack, ptr, leak):
         else:
             return p, q_line, g_line, g_tank
         p_new = p - g / slope
-        if abs(p_new - p) <= max(1e-10 * (1.0 + abs(p)), PORT_TOL_PA):
+        step = p_new - p
+        if abs(step) <= max(1e-10 * (1.0 + abs(p)), PORT_TOL_PA) or _newton_step_final(
+                step, p, p_line, crack):
             # converged (tested before the bracket: a Newton step below the rounding of p
             # lands on the bracket's end, which must not count as leaving it)
-            return p_new, q_line + g_line * (p_new - p), g_line, g_tank
+            return p_new, q_line + g_line * step, g_line, g_tank
         if not (lo < p_new < hi):
             if lo > -math.inf and hi < math.inf:
                 p_new, g_lo, g_hi, side = illinois_step(lo, hi, g_lo, g_hi, g > 0.0, side)
@@ -327,6 +364,22 @@ def accumulator_pressure_stiffness(p, volume):
 
 
 @njit(cache=True)
+def accumulator_pressure_stiffness_curvature(p, volume):
+    """:func:`accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] of the configured
+    accumulator (0, 0, 0 without one)."""
+    kind = int(p[L.ACC_KIND])
+    if kind == L.ACC_GAS:
+        return gas_accumulator_pressure_stiffness_curvature(
+            volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD], p[L.ACC_EXPONENT], p[L.P_ATM],
+            p[L.ACC_STOP], p[L.ACC_WIDTH], p[L.INV_ACC_WIDTH])
+    if kind == L.ACC_SPRING:
+        return spring_accumulator_pressure_stiffness_curvature(
+            volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD], p[L.INV_ACC_COMPLIANCE],
+            p[L.ACC_STOP], p[L.ACC_WIDTH], p[L.INV_ACC_WIDTH])
+    return 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
 def line_is_quasi_steady(p):
     """Whether the high-pressure line is the quasi-steady node of the accumulator (see module)."""
     return int(p[L.ACC_KIND]) != L.ACC_NONE and int(p[L.LINE_MODEL]) != L.LINE_COMPLIANT
@@ -366,8 +419,9 @@ def incompressible_bridge(p, v, p_line):
         # both ports through one open valve (the usual case): the two closed forms inline, side
         # by side, so that the processor overlaps their chains of roots and divisions (as
         # separate calls they ran one after the other: 2 × 55 ns, issue 12)
-        port_a = _open_port_pressure(qa, p_line, c, crack, ptr, leak)
-        port_b = _open_port_pressure(qb, p_line, c, crack, ptr, leak)
+        spf = p[L.CV_SIGMA_PER_FLOW]
+        port_a = _open_port_pressure(qa, p_line, c, crack, ptr, leak, spf)
+        port_b = _open_port_pressure(qb, p_line, c, crack, ptr, leak, spf)
     else:
         port_a = solve_port_pressure(qa, 0.0, r_pipe, p_line, c, crack, ptr, leak)
         port_b = solve_port_pressure(qb, 0.0, r_pipe, p_line, c, crack, ptr, leak)
@@ -451,6 +505,17 @@ def node_storage(p, s):
         p_line, k = accumulator_pressure_stiffness(p, s)
         return s + c_line * p_line, 1.0 + c_line * k, p_line, k
     return c_line * s, c_line, s, 1.0
+
+
+@njit(cache=True)
+def node_storage_curvature(p, s):
+    """:func:`node_storage` and ``d²p_line/ds²``: ``(W, dW/ds, p_line, dp_line/ds,
+    d²p_line/ds²)`` (the accumulator's curvature, 0 where the state is the line pressure)."""
+    c_line = p[L.C_LINE]
+    if line_is_quasi_steady(p):
+        p_line, k, k2 = accumulator_pressure_stiffness_curvature(p, s)
+        return s + c_line * p_line, 1.0 + c_line * k, p_line, k, k2
+    return c_line * s, c_line, s, 1.0, 0.0
 
 
 @njit(cache=True)
@@ -569,6 +634,50 @@ def solve_line_node(p, base, coef, guess, v, omega):
     return s, w, n_iter, converged
 
 
+# a node's Newton step whose error bound is below this [Pa] ends the solve (_node_step_is_final):
+# a force of 1e-4 N on the PSRD's piston, 1/100 of NODE_TOL_PA and 1/300 of the 30 Pa node
+# tolerance that was measured harmless (the HERD's limit cycle needed 100 Pa); 8 HERDs on
+# german-high at 300 km/h give the same powers to 9 digits as without the single-step exit
+NODE_FINAL_TOL_PA = 0.1
+
+
+@njit(inline="always")
+def _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th, inv_ps):
+    """Whether the open-bridge Newton step ``dx`` from ``s`` to ``s_new`` leaves the node
+    within :data:`NODE_FINAL_TOL_PA` of its root, so that the solve ends without another
+    iterate (:func:`_node_newton`).
+
+    The stage residual is ``r = W − base − coef·Q`` with ``W = s + C_line·p_line(s)`` and the
+    open bridge's inflow ``Q = q_disp − 2·g_leak·p_line − q_ideal − ε·tanh(p_line/p_s)``, so
+    ``r'' = p''·(C_line − coef·Q') − coef·Q''·k²`` (``k = dp_line/ds``, ``p'' = k2`` its
+    derivative, :func:`node_storage_curvature`; ``Q' = −2·g_leak − ε·(1 − tanh²)/p_s``,
+    ``Q'' = 2ε·tanh·(1 − tanh²)/p_s²``), and Newton leaves an error of ``|r''|·dx²/(2r')``, in
+    pressure times ``k``. ``p''`` is taken at ``s`` and doubled for the step: the step must be
+    short against the scale on which ``p''`` changes, a tenth of the empty stop's blend width
+    near the stop (within :data:`railregen.damper.hydraulics.SOFTPLUS_LINEAR_ABOVE` widths) and
+    of the gas volume ``V_ac − V`` for the polytropic law, and must not cross the spring's full
+    stop (a kink). Because ``W ≈ s`` dominates ``r``, one step is final in most open-bridge
+    solves where the stage's guess is close: measured with 8 PSRDs, 2.04 → 1.24 iterates per
+    open-bridge solve (node solves 149 → 125 ns); 8 HERDs, whose guesses miss by ~2.5 kPa on
+    the accumulator's stiff empty stop, 2.08 → 1.97 (issue 12).
+    """
+    q1 = 2.0 * p[L.CV_LEAK] + eps * (1.0 - th * th) * inv_ps
+    curvature = 2.0 * coef * eps * abs(th) * (1.0 - th * th) * inv_ps * inv_ps * k * k
+    if line_is_quasi_steady(p):
+        cap = p[L.ACC_CAPACITY]
+        if (s <= cap) != (s_new <= cap):
+            return False
+        scale = math.inf
+        if min(s, s_new) * p[L.INV_ACC_WIDTH] <= SOFTPLUS_LINEAR_ABOVE:
+            scale = p[L.ACC_WIDTH]
+        if int(p[L.ACC_KIND]) == L.ACC_GAS:
+            scale = min(scale, cap - max(s, s_new))
+        if not abs(dx) <= 0.1 * scale:
+            return False
+        curvature += 2.0 * abs(k2) * (p[L.C_LINE] + coef * q1)
+    return 0.5 * curvature * dx * dx * k < NODE_FINAL_TOL_PA * slope
+
+
 @njit(cache=True)
 def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
     """The iterations of :func:`solve_line_node`. With ``try_open_bridge`` the bridge regime
@@ -598,7 +707,7 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
     s_prev = math.nan
     open_bridge = False
     for n_iter in range(1, NODE_MAXIT + 1):
-        w, dw, pl, k = node_storage(p, s)
+        w, dw, pl, k, k2 = node_storage_curvature(p, s)
         if n_iter == 1 and try_open_bridge:
             open_bridge = _bridge_is_open(p, v, pl)
         if open_bridge:
@@ -633,8 +742,13 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
         # bouncing across that kink, each step shrinking little: 30–76 iterations measured on
         # full-bridge solves, now at most 16), false position on the bracket instead, the
         # Illinois variant
-        dx = -r / (dw - coef * dq * k)
+        slope = dw - coef * dq * k
+        dx = -r / slope
         s_new = s + dx
+        if open_bridge and _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th,
+                                               inv_ps):
+            # the step's own error is below NODE_FINAL_TOL_PA: no iterate after it
+            return s_new, w + dw * dx, pl + k * dx, n_iter, True, True
         bracketed = lo > -math.inf and hi < math.inf
         if bracketed and (not (lo < s_new < hi) or abs(r) > 0.5 * abs(r_prev)
                           or abs(dx) > 0.5 * abs(dx_before_last)):

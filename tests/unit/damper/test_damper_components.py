@@ -168,6 +168,34 @@ def test_open_port_closed_form_equals_bracketed_newton(q, p_line):
     assert p == pytest.approx(root, rel=1e-10, abs=1e-3)
 
 
+@pytest.mark.parametrize("p_line", [-5e4, -2.5e4, -2.05e4, -1.5e4, -1.0001e4, 1e5])
+@pytest.mark.parametrize("q", [-3e-4, -2.5e-5, -1e-6, -1e-9, 0.0, 1e-9, 1e-6, 2.5e-5, 3e-4])
+@pytest.mark.parametrize("offset", [None, -50.0, -1.0, 0.3, 40.0])
+def test_port_root_ends_within_its_tolerance_of_a_bracketed_root(q, p_line, offset):
+    # the Newton iterations of a port, in the line's suction (both valves of a port may
+    # conduct) and above it, from the closed-form start (offset None) and from warm starts
+    # near the root (what a node solve hands it): they end without a confirming evaluation
+    # once the step's quadratic error bound is below PORT_TOL_PA, and the root must still be
+    # within that tolerance of a bracketed one
+    from scipy.optimize import brentq
+
+    from railregen.damper.regenerative import (
+        PORT_TOL_PA,
+        _port_residual,
+        _port_root,
+        solve_port_pressure,
+    )
+
+    c, crack, ptr, leak = 2.298e-6, 1e4, 1e3, 1e-13
+    root = brentq(lambda x: _port_residual(x, q, 0.0, 0.0, p_line, c, crack, ptr, leak)[0],
+                  -1e8, 1e8, xtol=1e-9, rtol=1e-15)
+    if offset is None:
+        p = solve_port_pressure(q, 0.0, 0.0, p_line, c, crack, ptr, leak)
+    else:
+        p = _port_root(root + offset, q, 0.0, 0.0, p_line, c, crack, ptr, leak)[0]
+    assert abs(p - root) <= max(PORT_TOL_PA, 1e-10 * abs(root))
+
+
 @pytest.mark.parametrize("preset", ["psrd", "herd"])
 @pytest.mark.parametrize("preload", [0.0, 1e3, 4.9e3, 2e6])
 def test_rest_state_for_any_allowed_preload(preset, preload):
