@@ -126,3 +126,35 @@ def test_accumulator_curvature_is_the_stiffness_derivative(name):
         fd = (accumulator_pressure_stiffness_curvature(p, vol + dv)[1]
               - accumulator_pressure_stiffness_curvature(p, vol - dv)[1]) / (2 * dv)
         assert k2 == pytest.approx(fd, rel=1e-5, abs=1e-6 * abs(k) / width)
+
+
+def _stage_whole_bridge(p, s_root, v, omega):
+    """As _stage, with the whole bridge's inflow (port solves, ``line_node_flow``): the
+    equation the solve iterates on where the bridge is not open (the line in suction)."""
+    from railregen.damper.regenerative import line_node_flow
+
+    w, _, _, _ = node_storage(p, s_root)
+    base = w - COEF * line_node_flow(p, s_root, v, omega)[0]
+
+    def r(s):
+        return node_storage(p, s)[0] - base - COEF * line_node_flow(p, s, v, omega)[0]
+
+    k = node_storage(p, s_root)[3]
+    return base, brentq(r, s_root - 3e4 / k, s_root + 3e4 / k, xtol=1e-300, rtol=1e-15)
+
+
+@pytest.mark.parametrize("name", ("psrd", "herd"))
+@pytest.mark.parametrize("p_target", (-2.4e4, -2.1e4, -1.5e4, -1.1e4))
+@pytest.mark.parametrize("v", (-0.02, -2e-4, 3e-4, 0.03))
+@pytest.mark.parametrize("offset_pa", (-2e3, -100.0, 50.0, 1e3))
+def test_node_solve_in_suction_lands_on_the_whole_bridges_root(name, p_target, v, offset_pa):
+    # the line below −P_crack: both valves of a port may conduct, the solve takes the whole
+    # bridge (its port solves) at every iterate and ends on its step-size test
+    p = to_params(load_damper(name))
+    s_root = brentq(lambda s: node_storage(p, s)[2] - p_target, -1e-5, 0.0, xtol=1e-300)
+    omega = 60.0
+    base, root = _stage_whole_bridge(p, s_root, v, omega)
+    k = node_storage(p, root)[3]
+    s, _, _, ok = solve_line_node(p, base, COEF, root + offset_pa / k, v, omega)
+    assert ok
+    assert abs(node_storage(p, s)[2] - node_storage(p, root)[2]) < 2 * NODE_FINAL_TOL_PA
