@@ -26,20 +26,12 @@ ULP_BOUND = 4 * np.finfo(float).eps  # a few ulps, relative
 
 
 @njit
-def _max_rel_cbrt(xs):
+def _max_rel_cube_root(cube_root, xs):
+    # the largest relative deviation of a compiled cube root from the library's
     worst = 0.0
     for x in xs:
         r = np.cbrt(x)
-        worst = max(worst, abs(cbrt(x) - r) / abs(r))
-    return worst
-
-
-@njit
-def _max_rel_cbrt_fast(xs):
-    worst = 0.0
-    for x in xs:
-        r = np.cbrt(x)
-        worst = max(worst, abs(cbrt_fast(x) - r) / abs(r))
+        worst = max(worst, abs(cube_root(x) - r) / abs(r))
     return worst
 
 
@@ -58,7 +50,7 @@ def test_cbrt_agrees_with_the_library_over_the_double_range():
     xs = np.exp(rng.uniform(math.log(1e-300), math.log(1e307), 400_000))
     edges = np.array([1e-290, 1.0000001e-290, 0.99e300, 1e300, 1.01e300, 1.0, 8.0, 27.0,
                       1 - 1e-16, 1 + 2e-16])
-    assert _max_rel_cbrt(np.concatenate([xs, edges])) < ULP_BOUND
+    assert _max_rel_cube_root(cbrt, np.concatenate([xs, edges])) < ULP_BOUND
     assert cbrt(8.0) == 2.0 and cbrt(27.0) == 3.0 and cbrt(1e-300) == np.cbrt(1e-300)
 
 
@@ -68,7 +60,7 @@ def test_cbrt_fast_is_within_its_stated_accuracy_and_two_steps_are_needed():
     rng = np.random.default_rng(14)
     xs = np.concatenate([np.exp(rng.uniform(math.log(1e-290), math.log(1e300), 400_000)),
                          rng.uniform(0.5, 8.0, 400_000)])
-    worst = _max_rel_cbrt_fast(xs)
+    worst = _max_rel_cube_root(cbrt_fast, xs)
     assert worst < CBRT_FAST_RTOL
     assert worst > ULP_BOUND  # it is the two-step variant, not the full cbrt
     assert cbrt_fast(0.0) == 0.0 and math.isnan(cbrt_fast(math.nan))
