@@ -500,27 +500,19 @@ def _stop_blend_curvature(volume, law_p, law_k, law_k2, s, ds, inv_width, preloa
 
 
 @njit(inline="always")
-def gas_accumulator_pressure_stiffness(volume, capacity, preload_gauge, polytropic_exponent,
-                                       atmospheric, stop_stiffness, width, inv_width):
-    """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`gas_accumulator_state` in one pass.
-
-    The same formulas as :func:`gas_accumulator_state` and :func:`gas_accumulator_stiffness`
-    (one softplus and one power instead of two and four, no energy): the line node's pressure on
-    the IMEX integrator's hot path, which passes the stop blend's width
-    ``w = max(P_pre, 1e4 Pa)/K_stop`` and ``1/w`` (:data:`railregen.damper.layout.ACC_WIDTH`).
-    """
-    p, k, _ = gas_accumulator_pressure_stiffness_curvature(
-        volume, capacity, preload_gauge, polytropic_exponent, atmospheric, stop_stiffness,
-        width, inv_width)
-    return p, k
-
-
-@njit(inline="always")
 def gas_accumulator_pressure_stiffness_curvature(volume, capacity, preload_gauge,
                                                  polytropic_exponent, atmospheric,
                                                  stop_stiffness, width, inv_width):
-    """:func:`gas_accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] (the polytropic law's
-    ``L'' = (n + 1)·L'/(V_ac − s)``, blended with the stop, :func:`_stop_blend_curvature`)."""
+    """Pressure [Pa], ``dP/dV`` [Pa/m³] and ``d²P/dV²`` [Pa/m⁶] of :func:`gas_accumulator_state`
+    in one pass.
+
+    The same formulas as :func:`gas_accumulator_state` and :func:`gas_accumulator_stiffness`
+    (one softplus and one power instead of two and four, no energy), and the polytropic law's
+    ``L'' = (n + 1)·L'/(V_ac − s)`` blended with the stop (:func:`_stop_blend_curvature`): the
+    line node's pressure on the IMEX integrator's hot path, which passes the stop blend's width
+    ``w = max(P_pre, 1e4 Pa)/K_stop`` and ``1/w`` (:data:`railregen.damper.layout.ACC_WIDTH`).
+    Inlined, a caller that drops the curvature does not compute it.
+    """
     s, ds = softplus_scaled(volume, width, inv_width)
     v_gas = max(capacity - s, 1e-6 * capacity)
     p_abs = (preload_gauge + atmospheric) * (capacity / v_gas) ** polytropic_exponent
@@ -539,23 +531,15 @@ def gas_accumulator_pressure_stiffness_curvature(volume, capacity, preload_gauge
 
 
 @njit(inline="always")
-def spring_accumulator_pressure_stiffness(volume, capacity, preload_gauge, inv_compliance,
-                                          stop_stiffness, width, inv_width):
-    """Pressure [Pa] and ``dP/dV`` [Pa/m³] of :func:`spring_accumulator_state` in one pass (the
-    formulas of :func:`spring_accumulator_state` and :func:`spring_accumulator_stiffness`), with
-    the reciprocal of the compliance ``1/C_s`` and the stop blend's width and its reciprocal
-    given (:func:`gas_accumulator_pressure_stiffness`)."""
-    p, k, _ = spring_accumulator_pressure_stiffness_curvature(
-        volume, capacity, preload_gauge, inv_compliance, stop_stiffness, width, inv_width)
-    return p, k
-
-
-@njit(inline="always")
 def spring_accumulator_pressure_stiffness_curvature(volume, capacity, preload_gauge,
                                                     inv_compliance, stop_stiffness, width,
                                                     inv_width):
-    """:func:`spring_accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] (the linear law's
-    ``L'' = 0`` on either side of the full stop, blended with the empty stop)."""
+    """Pressure [Pa], ``dP/dV`` [Pa/m³] and ``d²P/dV²`` [Pa/m⁶] of
+    :func:`spring_accumulator_state` in one pass (its formulas and those of
+    :func:`spring_accumulator_stiffness`; the linear law's ``L'' = 0`` on either side of the
+    full stop, blended with the empty stop), with the reciprocal of the compliance ``1/C_s`` and
+    the stop blend's width and its reciprocal given
+    (:func:`gas_accumulator_pressure_stiffness_curvature`)."""
     s, ds = softplus_scaled(volume, width, inv_width)
     if s <= capacity:
         lp = preload_gauge + s * inv_compliance

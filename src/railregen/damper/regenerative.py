@@ -44,12 +44,10 @@ from railregen.damper.hydraulics import (
     check_valve_flow_and_slope,
     check_valve_inverse,
     check_valve_inverse_slope_tabulated,
-    gas_accumulator_pressure_stiffness,
     gas_accumulator_pressure_stiffness_curvature,
     gas_accumulator_state,
     gas_accumulator_stiffness,
     regularised_sqrt,
-    spring_accumulator_pressure_stiffness,
     spring_accumulator_pressure_stiffness_curvature,
     spring_accumulator_state,
     spring_accumulator_stiffness,
@@ -349,24 +347,15 @@ def accumulator_stiffness(p, volume):
 def accumulator_pressure_stiffness(p, volume):
     """:func:`accumulator_state`'s pressure and :func:`accumulator_stiffness` in one pass (with
     the derived reciprocals of the parameter vector, :func:`railregen.damper.layout.derive`)."""
-    kind = int(p[L.ACC_KIND])
-    if kind == L.ACC_GAS:
-        return gas_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY], p[L.ACC_PRELOAD],
-                                                  p[L.ACC_EXPONENT], p[L.P_ATM],
-                                                  p[L.ACC_STOP], p[L.ACC_WIDTH],
-                                                  p[L.INV_ACC_WIDTH])
-    if kind == L.ACC_SPRING:
-        return spring_accumulator_pressure_stiffness(volume, p[L.ACC_CAPACITY],
-                                                     p[L.ACC_PRELOAD], p[L.INV_ACC_COMPLIANCE],
-                                                     p[L.ACC_STOP], p[L.ACC_WIDTH],
-                                                     p[L.INV_ACC_WIDTH])
-    return 0.0, 0.0
+    pressure, stiffness, _ = accumulator_pressure_stiffness_curvature(p, volume)
+    return pressure, stiffness
 
 
-@njit(cache=True)
+@njit(inline="always")
 def accumulator_pressure_stiffness_curvature(p, volume):
     """:func:`accumulator_pressure_stiffness` and ``d²P/dV²`` [Pa/m⁶] of the configured
-    accumulator (0, 0, 0 without one)."""
+    accumulator (0, 0, 0 without one). Inlined: where the curvature is dropped it is not
+    computed."""
     kind = int(p[L.ACC_KIND])
     if kind == L.ACC_GAS:
         return gas_accumulator_pressure_stiffness_curvature(
@@ -500,11 +489,8 @@ def node_storage(p, s):
     equation has one root. (In terms of ``V`` it need not: ``dV/dt = Q/(1 + C_line·dP/dV)``
     grows with ``V`` where the accumulator leaves its empty stop while filling.)
     """
-    c_line = p[L.C_LINE]
-    if line_is_quasi_steady(p):
-        p_line, k = accumulator_pressure_stiffness(p, s)
-        return s + c_line * p_line, 1.0 + c_line * k, p_line, k
-    return c_line * s, c_line, s, 1.0
+    w, dw, p_line, k, _ = node_storage_curvature(p, s)
+    return w, dw, p_line, k
 
 
 @njit(cache=True)
@@ -642,7 +628,7 @@ NODE_FINAL_TOL_PA = 0.1
 
 
 @njit(inline="always")
-def _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th, inv_ps):
+def _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, dq, eps, th, inv_ps):
     """Whether the open-bridge Newton step ``dx`` from ``s`` to ``s_new`` leaves the node
     within :data:`NODE_FINAL_TOL_PA` of its root, so that the solve ends without another
     iterate (:func:`_node_newton`).
@@ -661,7 +647,6 @@ def _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th, inv_ps):
     open-bridge solve (node solves 149 → 125 ns); 8 HERDs, whose guesses miss by ~2.5 kPa on
     the accumulator's stiff empty stop, 2.08 → 1.97 (issue 12).
     """
-    q1 = 2.0 * p[L.CV_LEAK] + eps * (1.0 - th * th) * inv_ps
     curvature = 2.0 * coef * eps * abs(th) * (1.0 - th * th) * inv_ps * inv_ps * k * k
     if line_is_quasi_steady(p):
         cap = p[L.ACC_CAPACITY]
@@ -674,7 +659,7 @@ def _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th, inv_ps):
             scale = min(scale, cap - max(s, s_new))
         if not abs(dx) <= 0.1 * scale:
             return False
-        curvature += 2.0 * abs(k2) * (p[L.C_LINE] + coef * q1)
+        curvature += 2.0 * abs(k2) * (p[L.C_LINE] + coef * abs(dq))
     return 0.5 * curvature * dx * dx * k < NODE_FINAL_TOL_PA * slope
 
 
@@ -745,8 +730,8 @@ def _node_newton(p, base, coef, guess, v, omega, try_open_bridge):
         slope = dw - coef * dq * k
         dx = -r / slope
         s_new = s + dx
-        if open_bridge and _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, eps, th,
-                                               inv_ps):
+        if open_bridge and _node_step_is_final(p, s, s_new, dx, k, k2, slope, coef, dq, eps,
+                                               th, inv_ps):
             # the step's own error is below NODE_FINAL_TOL_PA: no iterate after it
             return s_new, w + dw * dx, pl + k * dx, n_iter, True, True
         bracketed = lo > -math.inf and hi < math.inf

@@ -24,15 +24,21 @@ def _nested(args):
 
 
 @njit
-def _owner_pinned(n):
-    own = np.zeros(n)
-    view = unmanaged(own)
+def _fill_then_allocate(view, n):
+    # ones through the uncounted view, then fresh arrays that would take the owner's memory,
+    # were the owner freed; the view's sum afterwards
     for i in range(n):
         view[i] = 1.0
     for _ in range(50):
-        other = np.full(n, 7.0)  # would take the owner's memory, were the owner freed
+        other = np.full(n, 7.0)
         other[0] = 7.0
-    total = view.sum()
+    return view.sum()
+
+
+@njit
+def _owner_pinned(n):
+    own = np.zeros(n)
+    total = _fill_then_allocate(unmanaged(own), n)
     keep_alive(own)
     return total
 
@@ -40,13 +46,7 @@ def _owner_pinned(n):
 @njit
 def _owner_released(n):
     own = np.zeros(n)
-    view = unmanaged(own)
-    for i in range(n):
-        view[i] = 1.0
-    for _ in range(50):
-        other = np.full(n, 7.0)
-        other[0] = 7.0
-    return view.sum()
+    return _fill_then_allocate(unmanaged(own), n)
 
 
 def test_view_shares_the_memory():
