@@ -2,10 +2,33 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
 from pathlib import Path
+
+CONSOLE_SCRIPT = Path(sys.argv[0]).name == "railregen"
+"""True in the ``railregen`` console script's process (False where the app is called in-process,
+as by the tests' CliRunner): only there is the process's garbage collection tuned
+(:func:`_gc_after_imports`)."""
+
+if CONSOLE_SCRIPT:
+    # the imports below (numpy, numba, scipy, xarray, matplotlib, typer: about 2 s) build
+    # long-lived objects only; collection passes over them find nothing to free
+    gc.disable()
+
+
+def _gc_after_imports() -> None:
+    """Collect normally from here on, but never again scan the modules imported so far.
+
+    ``gc.freeze`` moves every tracked object into the permanent generation, so each later
+    full collection traverses only what the command builds (its model, results, figures) and
+    not the million objects of the imported libraries. Measured (warm ``railregen run``, 300 m):
+    collections took 0.5–0.7 s of a 4.6 s process and the interpreter's teardown another
+    0.5 s, nearly all of it ``gc_collect_main`` over the imported modules."""
+    gc.freeze()
+    gc.enable()
 
 
 def _interrupted_at_start(signum, frame):  # pragma: no cover - exercised by a subprocess test
@@ -36,6 +59,8 @@ class RailregenTyper(typer.Typer):
     def __call__(self, *args, **kwargs):
         if signal.getsignal(signal.SIGINT) is _interrupted_at_start:
             signal.signal(signal.SIGINT, record_sigint)
+        if CONSOLE_SCRIPT:
+            _gc_after_imports()
         try:
             return super().__call__(*args, **kwargs)
         except KeyboardInterrupt:
@@ -54,6 +79,12 @@ class RailregenTyper(typer.Typer):
                 os.write(2, b"interrupted; nothing written\n")
                 sys.exit(130)
             raise
+        finally:
+            if CONSOLE_SCRIPT:
+                # the interpreter's teardown collects several times over all that is left
+                # (0.5 s measured): objects are still freed by their reference counts, and
+                # railregen's files are closed by then (written atomically, closed explicitly)
+                gc.freeze()
 
 
 app = RailregenTyper(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
