@@ -1,11 +1,22 @@
-"""Shared test fixtures: headless plotting; the error bound of a finite-difference Jacobian."""
+"""Shared test fixtures: headless plotting; a disk cache of the session's own; the error bound
+of a finite-difference Jacobian."""
 
+import atexit
 import os
+import shutil
+import tempfile
 
 import numpy as np
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+if "RAILREGEN_CACHE_DIR" not in os.environ:
+    # the disk cache (railregen.diskcache) of this test session only, subprocesses included:
+    # tests build what they test rather than read what an earlier session stored
+    _SESSION_CACHE = tempfile.mkdtemp(prefix="railregen-test-cache-")
+    os.environ["RAILREGEN_CACHE_DIR"] = _SESSION_CACHE
+    atexit.register(shutil.rmtree, _SESSION_CACHE, ignore_errors=True)
 
 ROUNDINGS_PER_TERM = 10
 """Bound κ on the rounding error of one right-hand-side component, in units of u·S_i (a sum of

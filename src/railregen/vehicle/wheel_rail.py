@@ -81,6 +81,7 @@ from railregen.contact.fastsim import DEFAULT_MESH, PRESSURES
 from railregen.contact.hertz import MAX_CURVATURE_RATIO, hertz_contact
 from railregen.contact.kalker import MAX_AXIS_RATIO, MIN_AXIS_RATIO
 from railregen.contact.profiles import standard_profile
+from railregen.diskcache import cached_arrays
 from railregen.errors import RailregenInputError
 
 CONTACT_OUTPUTS = ("normal_force", "creepage_long", "creepage_lat", "creepage_spin",
@@ -416,15 +417,28 @@ def _pair_tables(pair, y_max, step, e, nu, rolls=ROLL_NODES):
 @functools.lru_cache(maxsize=16)
 def _standard_tables(wheel, rail, inclination, gauge, flange_back, radius, e, nu, y_max, step,
                      roll_max=12e-3, roll_step=0.5e-3):
-    """Branch tables of standard profiles, cached (a sweep builds the same ones every run)."""
-    setup = {"gauge": gauge, "flange_back": flange_back, "nominal_radius": radius,
-             "inclination": inclination}
-    pair = geo.prepare_pair(standard_profile(wheel, "wheel"), standard_profile(rail, "rail"),
-                            setup)
-    tab, u, splits, ranges = _pair_tables(pair, y_max, step, e, nu,
-                                          roll_nodes(roll_max, roll_step))
+    """Branch tables of standard profiles, cached in the process (a sweep builds the same ones
+    every run) and on disk (:func:`railregen.diskcache.cached_arrays`: every 3-D run of a new
+    process would otherwise spend about 3.5 s on them)."""
+    key = (wheel, rail, inclination, gauge, flange_back, radius, e, nu, y_max, step,
+           roll_max, roll_step)
+
+    def build():
+        setup = {"gauge": gauge, "flange_back": flange_back, "nominal_radius": radius,
+                 "inclination": inclination}
+        pair = geo.prepare_pair(standard_profile(wheel, "wheel"),
+                                standard_profile(rail, "rail"), setup)
+        tab, u, splits, ranges = _pair_tables(pair, y_max, step, e, nu,
+                                              roll_nodes(roll_max, roll_step))
+        return {"tab": tab, "u": u, "splits": np.asarray(splits, float),
+                "ranges": np.asarray(ranges, np.int64)}
+
+    arrays = cached_arrays("wheel-rail-tables", tuple(float(v) if isinstance(v, np.floating)
+                                                      else v for v in key), build)
+    tab = arrays["tab"]
     tab.flags.writeable = False
-    return tab, u, splits, ranges
+    return (tab, arrays["u"], tuple(float(v) for v in arrays["splits"]),
+            tuple(int(v) for v in arrays["ranges"]))
 
 
 def _law_options(law, mesh, pressure):

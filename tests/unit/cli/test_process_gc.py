@@ -21,8 +21,8 @@ def test_gc_paused_restores_the_collectors_state(enabled):
         with gc_paused():
             assert not gc.isenabled()
         assert gc.isenabled() is enabled
-        with pytest.raises(ZeroDivisionError), gc_paused():
-            1 / 0
+        with pytest.raises(RuntimeError), gc_paused():
+            raise RuntimeError("inside the block")
         assert gc.isenabled() is enabled
         with gc_paused():      # nested: the inner block leaves re-enabling to the outer one
             with gc_paused():
