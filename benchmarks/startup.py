@@ -8,8 +8,8 @@ the process's wall time is measured from outside. In the same run, two baselines
 - the import floor, ``python -c "import railregen.cli"`` (numpy, numba, scipy, typer …);
 - the same command called in-process from ``python -c`` (``railregen.cli.app()``), where the
   console script's tuning of the garbage collector (paused during the imports, the imported
-  modules frozen out of later collections, ``railregen.cli.CONSOLE_SCRIPT``) is off; numba's
-  compile pauses the collector either way (``railregen.vehicle.solve.gc_paused``).
+  modules frozen out of later collections, ``railregen.cli.CONSOLE_SCRIPT``) is off; the
+  collector's policy while numba compiles (``railregen.gctuning``) holds in both.
 
 The summary's ``compile_time_s`` and ``wall_time_s`` (the integration) are printed beside, and
 what is left of the process (imports, model set-up, figures, NetCDF). Every warm figure is the

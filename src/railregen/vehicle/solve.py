@@ -9,12 +9,10 @@ nothing), and its system dictionary (``args``, ``z0``, ``atol_scale``, ``damper_
 
 from __future__ import annotations
 
-import gc
 import math
 import os
 import time as _time
 from collections.abc import Callable
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numba
@@ -215,38 +213,15 @@ def imex_setup(sc: Scenario, sysd: dict, step: float):
 
 
 def _compile(fn, args) -> float:
-    """Compile (or load from numba's disk cache) ``fn`` for ``args``' types; seconds taken.
-
-    Python's cyclic garbage collector is paused while numba compiles (:func:`gc_paused`)."""
+    """Compile (or load from numba's disk cache) ``fn`` for ``args``' types; seconds taken."""
     if not isinstance(fn, numba.core.registry.CPUDispatcher):
         return 0.0
     sig = tuple(numba.typeof(a) for a in args)
     if sig in fn.overloads:
         return 0.0
     start = _time.perf_counter()
-    with gc_paused():
-        fn.compile(sig)
+    fn.compile(sig)
     return _time.perf_counter() - start
-
-
-@contextmanager
-def gc_paused():
-    """No cyclic garbage collection inside the block; the collector's state is restored after.
-
-    Numba's compiler builds millions of short- and medium-lived Python objects (IR, type
-    information, LLVM wrappers); the collector's passes over them, and over everything else
-    alive, found little to free. Measured on a cold cache (one core, ``railregen run
-    --length 300``): the vertical model with 8 PSRDs 34 s → 26 s, the 3-D model 70 s → 44 s,
-    peak memory 731 → 738 MB for the 3-D model. What the compile leaves as cyclic garbage is
-    collected by the next passes after it. Thread-safe in effect: a block entered while
-    another has paused the collector leaves re-enabling it to that one."""
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was_enabled:
-            gc.enable()
 
 
 @dataclass

@@ -1,36 +1,65 @@
-"""The garbage collector's tuning for short processes (issue 12, acceptance 5): paused while
-numba compiles, and in the console script paused during the imports, then the imported
-modules frozen out of every later collection. In-process callers (the API, CliRunner) keep
-the collector as they set it."""
+"""The garbage collector's tuning for short processes (issue 12, acceptance 5): fewer full
+collections while numba compiles (railregen.gctuning), and in the console script no collection
+during the imports, then the imported modules frozen out of every later collection. In-process
+callers (the API, CliRunner) keep the collector as they set it."""
 
 import gc
 import subprocess
 import sys
 
-import pytest
+import numba
+from numba.core import event
 
+import railregen
 import railregen.cli as cli
-from railregen.vehicle.solve import gc_paused
+from railregen.gctuning import COMPILE_FULL_COLLECTION_EVERY, install_compile_policy
 
 
-@pytest.mark.parametrize("enabled", [True, False])
-def test_gc_paused_restores_the_collectors_state(enabled):
-    was = gc.isenabled()
-    try:
-        (gc.enable if enabled else gc.disable)()
-        with gc_paused():
-            assert not gc.isenabled()
-        assert gc.isenabled() is enabled
-        with pytest.raises(RuntimeError), gc_paused():
-            raise RuntimeError("inside the block")
-        assert gc.isenabled() is enabled
-        with gc_paused():      # nested: the inner block leaves re-enabling to the outer one
-            with gc_paused():
-                pass
-            assert not gc.isenabled()
-        assert gc.isenabled() is enabled
-    finally:
-        (gc.enable if was else gc.disable)()
+class ThresholdRecorder(event.Listener):
+    """Registered after railregen's policy: sees the thresholds it set."""
+
+    def __init__(self):
+        self.seen = []
+
+    def on_start(self, ev):
+        self.seen.append(("start", gc.get_threshold()))
+
+    def on_end(self, ev):
+        self.seen.append(("end", gc.get_threshold()))
+
+
+def test_full_collections_are_rarer_while_numba_compiles_then_restored():
+    assert install_compile_policy() is install_compile_policy()     # once per process
+    before = gc.get_threshold()
+    recorder = ThresholdRecorder()
+
+    def callee(x):
+        return x + 1.0
+
+    inner = numba.njit(callee)
+
+    def caller(x):
+        return inner(x) * 2.0       # compiles inner within caller's compile: nested events
+
+    outer = numba.njit(caller)
+    with event.install_listener("numba:compile", recorder):
+        assert outer(1.0) == 4.0
+    assert gc.get_threshold() == before
+    starts = [th for kind, th in recorder.seen if kind == "start"]
+    assert len(starts) == 2, recorder.seen                          # outer, then inner
+    for th in starts:
+        assert th[:2] == before[:2]
+        assert th[2] == max(before[2], COMPILE_FULL_COLLECTION_EVERY)
+    # the inner compile's end leaves the raised threshold to the outer one
+    ends = [th for kind, th in recorder.seen if kind == "end"]
+    assert ends[0][2] == max(before[2], COMPILE_FULL_COLLECTION_EVERY)
+
+
+def test_import_railregen_installs_the_policy():
+    from railregen import gctuning
+
+    assert railregen.gctuning is gctuning and gctuning._POLICY is not None
+    assert gctuning._POLICY in event._registered["numba:compile"]
 
 
 def test_the_app_called_in_process_leaves_the_collector_alone():
