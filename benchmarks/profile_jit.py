@@ -12,7 +12,8 @@ addresses outside the library when views are counted).
 
 Needs Linux ``perf`` (with permission to sample its own process), and ``as`` and ``nm`` of GNU
 binutils. Prints figures, asserts nothing. Run: ``python benchmarks/profile_jit.py [--damper
-psrd] [--secondary NAME] [--length 2000] [--solver imex]``.
+psrd] [--secondary NAME] [--length 2000] [--solver imex] [--model vertical|full]`` (``full``:
+the 3-D model with its own wheel–rail element, ``--law`` its creep law).
 """
 
 import argparse
@@ -30,6 +31,7 @@ os.environ["NUMBA_CACHE_DIR"] = CACHE  # before numba is imported: compile, keep
 
 import numpy as np  # noqa: E402
 
+import railregen.vehicle.full_run as full_run  # noqa: E402
 import railregen.vehicle.run as run  # noqa: E402
 from railregen.config.scenario import scenario_from_dict  # noqa: E402
 from railregen.vehicle.vertical import N_POW, output_layout  # noqa: E402
@@ -38,6 +40,10 @@ METHODS = {"imex": "imex", "dopri5": "dopri5", "reference": "tr_bdf2"}
 
 
 def timed_run(sc, sysd):
+    if sc.model == "full":
+        fs = sc.solver.sample_rate
+        t_out = np.arange(int(np.floor(sysd["duration"] * fs)) + 1) / fs
+        return full_run.integrate_full(sc, sysd, t_out)
     nd = len(sysd["configs"])
     ny = output_layout(nd, sysd["geometry"].n_track_lumps)["_total"][1]
     last = nd * N_POW + 2 * sysd["geometry"].n_track_lumps
@@ -81,6 +87,8 @@ def main():
     ap.add_argument("--secondary", default=None)
     ap.add_argument("--length", type=float, default=2000.0)
     ap.add_argument("--solver", default="imex", choices=sorted(METHODS))
+    ap.add_argument("--model", default="vertical", choices=("vertical", "full"))
+    ap.add_argument("--law", default=None, help="creep law of the 3-D model")
     a = ap.parse_args()
     missing = [t for t in ("perf", "as", "nm") if shutil.which(t) is None]
     if missing:
@@ -88,11 +96,17 @@ def main():
     case = {"primary_damper": a.damper, "run_in": 50.0, "solver": {"method": a.solver}}
     if a.secondary:
         case["secondary_damper"] = a.secondary
+    if a.model == "full":
+        case["model"] = "full"
+        if a.law:
+            case["creep_law"] = a.law
+    build = full_run.build_full_system if a.model == "full" else run.build_system
+    integrators = full_run.INTEGRATORS if a.model == "full" else run.INTEGRATORS
     sc = scenario_from_dict({**case, "length": 60.0})
-    timed_run(sc, run.build_system(sc))          # compile (into the private cache)
+    timed_run(sc, build(sc))          # compile (into the private cache)
     sc = scenario_from_dict({**case, "length": a.length})
-    sysd = run.build_system(sc)
-    dispatcher = getattr(run.INTEGRATORS, METHODS[a.solver])
+    sysd = build(sc)
+    dispatcher = getattr(integrators, METHODS[a.solver])
     sig = list(dispatcher.overloads)[0]
     library = dispatcher.overloads[sig].library
     with tempfile.TemporaryDirectory() as work:
@@ -135,7 +149,8 @@ def main():
         else:
             by_dso[os.path.basename(dso.strip("()"))] += 1
     total = sum(by_function.values()) + sum(jit_other.values()) + sum(by_dso.values())
-    print(f"{a.damper}{' + ' + a.secondary if a.secondary else ''}, {a.solver}, {a.length:g} m: "
+    print(f"{a.model}, {a.damper}{' + ' + a.secondary if a.secondary else ''}, {a.solver}, "
+          f"{a.length:g} m: "
           f"{res.stats[0]} steps, RTF {res.Z.shape[0] / sc.solver.sample_rate / wall:.3g} "
           f"(under perf); {total} samples")
     print("share of samples, compiled functions of the integrator's library:")

@@ -11,6 +11,9 @@ the process's wall time is measured from outside. In the same run, two baselines
   modules frozen out of later collections, ``railregen.cli.CONSOLE_SCRIPT``) is off; the
   collector's policy while numba compiles (``railregen.gctuning``) holds in both.
 
+For the 3-D command a third: the console script with ``RAILREGEN_CACHE_DIR=off``, the contact
+tables built in the process as before they were cached on disk (``railregen.diskcache``).
+
 The summary's ``compile_time_s`` and ``wall_time_s`` (the integration) are printed beside, and
 what is left of the process (imports, model set-up, figures, NetCDF). Every warm figure is the
 best and the median of ``--repeat`` processes, interleaved with its baseline, since a shared
@@ -33,6 +36,8 @@ COMMANDS = (
     ("vertical, 8 PSRDs", ["run", "--damper", "psrd", "--length", "300"]),
     ("3-D, 8 PSRDs", ["run", "--model", "full", "--damper", "psrd", "--length", "300"]),
 )
+TABLES_CACHED = {"3-D, 8 PSRDs"}
+"""Commands whose runs read the disk cache of railregen.diskcache (timed with it off too)."""
 SCRIPT = Path(sys.executable).with_name("railregen")
 IN_PROCESS = ("import sys; sys.argv = ['railregen-in-process'] + sys.argv[1:]; "
               "from railregen.cli import app; app()")
@@ -88,18 +93,24 @@ def main() -> None:
                 wall, s = command_run("script", args, env, work)
                 print(f"  cold: {wall:6.2f} s (compile {s['compile_time_s']:.2f} s, "
                       f"integration {s['wall_time_s']:.2f} s)")
-            script, untuned, summaries = [], [], []
+            script, untuned, uncached, summaries = [], [], [], []
             for _ in range(a.repeat):
                 wall, s = command_run("script", args, env, work)
                 script.append(wall)
                 summaries.append(s)
                 untuned.append(command_run("in-process", args, env, work)[0])
+                if label in TABLES_CACHED:
+                    off = {**env, "RAILREGEN_CACHE_DIR": "off"}
+                    uncached.append(command_run("script", args, off, work)[0])
             s = min(summaries, key=lambda s: s["wall_time_s"])
             rest = min(script) - s["wall_time_s"] - s["compile_time_s"]
             print(f"  warm, console script:                 {describe(script)}")
             print(f"  warm, in-process (collector untuned): {describe(untuned)}")
             print(f"  ratio untuned / console script (medians): "
                   f"{statistics.median(untuned) / statistics.median(script):.2f}")
+            if uncached:
+                print(f"  warm, console script, disk cache off: {describe(uncached)}; ratio "
+                      f"{statistics.median(uncached) / statistics.median(script):.2f}")
             print(f"  of the best: integration {s['wall_time_s']:.2f} s, cache load "
                   f"{s['compile_time_s']:.2f} s, the rest (imports {min(floor):.2f} s, set-up, "
                   f"figures, NetCDF) {rest:.2f} s; RTF {s['real_time_factor']:.1f}")
