@@ -8,7 +8,3 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
     __version__ = "0.0.0+unknown"
 
 __all__ = ["__version__"]
-
-from railregen.gctuning import install_compile_policy  # noqa: E402
-
-install_compile_policy()    # fewer full garbage collections while numba compiles

@@ -53,7 +53,8 @@ _POLICY: CompileCollectorPolicy | None = None
 
 def install_compile_policy() -> CompileCollectorPolicy:
     """Register :class:`CompileCollectorPolicy` for numba's compile event, once per process
-    (``import railregen`` does); returns the registered listener."""
+    (``import railregen.solver`` does, which every simulation path imports); returns the
+    registered listener."""
     global _POLICY
     if _POLICY is None:
         _POLICY = CompileCollectorPolicy()

@@ -10,7 +10,6 @@ import sys
 import numba
 from numba.core import event
 
-import railregen
 import railregen.cli as cli
 from railregen.gctuning import COMPILE_FULL_COLLECTION_EVERY, install_compile_policy
 
@@ -55,11 +54,19 @@ def test_full_collections_are_rarer_while_numba_compiles_then_restored():
     assert ends[0][2] == max(before[2], COMPILE_FULL_COLLECTION_EVERY)
 
 
-def test_import_railregen_installs_the_policy():
+def test_the_solver_package_installs_the_policy_and_railregen_imports_no_numba():
+    import railregen.solver  # noqa: F401
     from railregen import gctuning
 
-    assert railregen.gctuning is gctuning and gctuning._POLICY is not None
+    assert gctuning._POLICY is not None
     assert gctuning._POLICY in event._registered["numba:compile"]
+    # the console script's Ctrl-C handler is installed by railregen.cli, after the package:
+    # the package itself must not import numba (or numpy)
+    code = "import sys, railregen; print(sorted({'numba', 'numpy'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
 
 
 def test_the_app_called_in_process_leaves_the_collector_alone():
