@@ -7,10 +7,12 @@ Where: the folder named by ``RAILREGEN_CACHE_DIR``, else the user's cache folder
 named by a SHA-256 digest of what it depends on: the caller's key (every argument of the
 build), and :func:`source_fingerprint` (railregen's own source files and the numpy and scipy
 versions that computed it), so that an edited or upgraded railregen never reads what an older
-one wrote. Entries are written atomically (temporary file, then rename), so that processes that
-build the same entry at once do not disturb each other; an unreadable entry is rebuilt and
-replaced, and a cache that cannot be written is skipped (the build's result is returned all
-the same).
+one wrote. Entries live in a folder per kind and fingerprint; a kind keeps the folders of the
+:data:`KEEP_FINGERPRINTS` fingerprints used last and drops older ones when a new one starts
+(so the cache does not grow with every upgrade, and a few installs side by side share it).
+Entries are written atomically (temporary file, then rename), so that processes that build
+the same entry at once do not disturb each other; an unreadable entry is rebuilt and replaced,
+and a cache that cannot be written is skipped (the build's result is returned all the same).
 """
 
 from __future__ import annotations
@@ -29,6 +31,9 @@ CACHE_ENV = "RAILREGEN_CACHE_DIR"
 """Environment variable: the cache folder, or ``off`` for no cache."""
 
 PACKAGE_DIR = Path(__file__).resolve().parent
+
+KEEP_FINGERPRINTS = 4
+"""Fingerprint folders kept per kind of entry (the most recently used)."""
 
 
 def cache_dir() -> Path | None:
@@ -62,8 +67,23 @@ def entry_path(kind: str, key: tuple) -> Path | None:
     folder = cache_dir()
     if folder is None:
         return None
-    digest = hashlib.sha256(repr((kind, key, source_fingerprint())).encode()).hexdigest()
-    return folder / kind / f"{digest[:40]}.npz"
+    fingerprint = source_fingerprint()
+    digest = hashlib.sha256(repr((kind, key, fingerprint)).encode()).hexdigest()
+    return folder / kind / fingerprint[:16] / f"{digest[:40]}.npz"
+
+
+def _prune(kind_folder: Path, keep: Path) -> None:
+    """Drop all but the :data:`KEEP_FINGERPRINTS` most recently used fingerprint folders of a
+    kind (``keep`` among them)."""
+    import shutil
+
+    try:
+        others = [d for d in kind_folder.iterdir() if d.is_dir() and d != keep]
+        others.sort(key=lambda d: d.stat().st_mtime, reverse=True)
+        for old in others[KEEP_FINGERPRINTS - 1:]:
+            shutil.rmtree(old, ignore_errors=True)
+    except OSError:
+        pass
 
 
 def _load(path: Path) -> dict[str, np.ndarray] | None:
@@ -76,7 +96,9 @@ def _load(path: Path) -> dict[str, np.ndarray] | None:
 
 def _store(path: Path, arrays: dict[str, np.ndarray]) -> None:
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
+        if not path.parent.is_dir():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            _prune(path.parent.parent, path.parent)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".partial")
         try:
             with os.fdopen(fd, "wb") as fh:
@@ -98,6 +120,10 @@ def cached_arrays(kind: str, key: tuple, build: Callable[[], dict[str, np.ndarra
     if path is not None:
         found = _load(path)
         if found is not None:
+            try:
+                os.utime(path.parent)       # this fingerprint's folder: used now
+            except OSError:
+                pass
             return found
     arrays = {name: np.asarray(value) for name, value in build().items()}
     if path is not None:

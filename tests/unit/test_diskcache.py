@@ -106,7 +106,7 @@ def test_wheel_rail_tables_read_back_equal_a_fresh_build(cache):
     args = ("s1002", "60e1", 1 / 40, 1.435, 1.360, 0.43, 2.1e11, 0.28, 0.012, 2e-4)
     wr._standard_tables.cache_clear()
     wr._standard_tables(*args)                             # builds and stores
-    assert len(list((cache / "wheel-rail-tables").glob("*.npz"))) == 1
+    assert len(list((cache / "wheel-rail-tables").rglob("*.npz"))) == 1
     wr._standard_tables.cache_clear()
     tab, u, splits, ranges = wr._standard_tables(*args)    # read from disk
     wr._standard_tables.cache_clear()
@@ -120,3 +120,34 @@ def test_wheel_rail_tables_read_back_equal_a_fresh_build(cache):
     assert tab.tobytes() == ref_tab.tobytes() and u.tobytes() == ref_u.tobytes()
     assert splits == tuple(float(s) for s in ref_splits)
     assert ranges == tuple(ref_ranges) and all(type(r) is int for r in ranges)
+
+
+def test_a_kind_keeps_the_fingerprints_used_last(cache, monkeypatch):
+    """Each new fingerprint (an edited or upgraded railregen) starts a folder; a kind keeps
+    the KEEP_FINGERPRINTS folders used last, a read counting as a use."""
+    import os
+    import time
+
+    calls = []
+    keep = diskcache.KEEP_FINGERPRINTS
+    prints = [f"{i:02d}" * 32 for i in range(keep + 3)]
+    for i, fp in enumerate(prints):
+        monkeypatch.setattr(diskcache, "source_fingerprint", lambda fp=fp: fp)
+        cached_arrays("demo", ("k",), counting_build(calls))
+        folder = entry_path("demo", ("k",)).parent
+        os.utime(folder, (time.time() - 1000 + 10 * i,) * 2)    # used in this order
+        if i == 1:
+            oldest_kept = folder
+    assert len(calls) == len(prints)
+    folders = sorted(d.name for d in (cache / "demo").iterdir())
+    assert len(folders) == keep
+    assert folders == sorted(fp[:16] for fp in prints[-keep:])
+    # a read refreshes a folder: the second-newest read now outlives the rest on the next prune
+    monkeypatch.setattr(diskcache, "source_fingerprint", lambda: prints[-keep])
+    cached_arrays("demo", ("k",), counting_build(calls))
+    assert len(calls) == len(prints)                           # read, not rebuilt
+    monkeypatch.setattr(diskcache, "source_fingerprint", lambda: "ff" * 32)
+    cached_arrays("demo", ("k",), counting_build(calls))
+    names = {d.name for d in (cache / "demo").iterdir()}
+    assert len(names) == keep and prints[-keep][:16] in names and "ff" * 8 in names
+    assert oldest_kept.name not in names
