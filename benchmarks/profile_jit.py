@@ -28,6 +28,8 @@ import time
 
 CACHE = tempfile.mkdtemp(prefix="railregen-profile-")
 os.environ["NUMBA_CACHE_DIR"] = CACHE  # before numba is imported: compile, keep the assembly
+if "--lines" in sys.argv:
+    os.environ["NUMBA_DEBUGINFO"] = "1"  # line tables in the assembly, for --lines
 
 import numpy as np  # noqa: E402
 
@@ -67,6 +69,13 @@ def symbols(asm: str, workdir: str) -> dict[str, tuple[int, int]]:
     return syms
 
 
+def source_lines(obj: str, addresses: list[int]) -> list[str]:
+    """``file:line`` of each object-file address (``addr2line`` on the assembled library)."""
+    out = subprocess.run(["addr2line", "-e", obj, *[hex(a) for a in addresses]], check=True,
+                         capture_output=True, text=True).stdout.split("\n")
+    return [line.strip() for line in out[:len(addresses)]]
+
+
 def short_name(mangled: str) -> str:
     """``railregen.damper.hydraulics._valve_law_inverse`` from numba's mangled name."""
     head = mangled.split("B", 1)[0].removeprefix("_ZN").removeprefix("cfunc._ZN")
@@ -89,6 +98,9 @@ def main():
     ap.add_argument("--solver", default="imex", choices=sorted(METHODS))
     ap.add_argument("--model", default="vertical", choices=("vertical", "full"))
     ap.add_argument("--law", default=None, help="creep law of the 3-D model")
+    ap.add_argument("--lines", type=int, default=0,
+                    help="also the N hottest source lines (compiled with NUMBA_DEBUGINFO=1, "
+                         "which changes the code a little; inlined code counts to its own line)")
     a = ap.parse_args()
     missing = [t for t in ("perf", "as", "nm") if shutil.which(t) is None]
     if missing:
@@ -109,30 +121,31 @@ def main():
     dispatcher = getattr(integrators, METHODS[a.solver])
     sig = list(dispatcher.overloads)[0]
     library = dispatcher.overloads[sig].library
-    with tempfile.TemporaryDirectory() as work:
-        syms = symbols(dispatcher.inspect_asm(sig), work)
-        runtime = []
-        for name, (_, size) in syms.items():
-            try:
-                addr = library.get_pointer_to_function(name)
-            except Exception:  # local symbols have no run-time entry
-                continue
-            if addr:
-                runtime.append((addr, size, name))
-        runtime.sort()
-        data = os.path.join(work, "perf.data")
-        rec = subprocess.Popen(["perf", "record", "-F", "4000", "-p", str(os.getpid()), "-o",
-                                data], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(1.0)
-        start = time.perf_counter()
-        res = timed_run(sc, sysd)
-        wall = time.perf_counter() - start
-        rec.send_signal(2)
-        rec.wait()
-        script = subprocess.run(["perf", "script", "-i", data, "-F", "ip,dso"],
-                                capture_output=True, text=True).stdout
+    work = tempfile.mkdtemp(prefix="railregen-profile-asm-")
+    syms = symbols(dispatcher.inspect_asm(sig), work)
+    runtime = []
+    for name, (_, size) in syms.items():
+        try:
+            addr = library.get_pointer_to_function(name)
+        except Exception:  # local symbols have no run-time entry
+            continue
+        if addr:
+            runtime.append((addr, size, name))
+    runtime.sort()
+    data = os.path.join(work, "perf.data")
+    rec = subprocess.Popen(["perf", "record", "-F", "4000", "-p", str(os.getpid()), "-o",
+                            data], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    start = time.perf_counter()
+    res = timed_run(sc, sysd)
+    wall = time.perf_counter() - start
+    rec.send_signal(2)
+    rec.wait()
+    script = subprocess.run(["perf", "script", "-i", data, "-F", "ip,dso"],
+                            capture_output=True, text=True).stdout
     shutil.rmtree(CACHE, ignore_errors=True)
     starts = [r[0] for r in runtime]
+    at_offset = collections.Counter()     # samples per object-file address (for --lines)
     by_function, by_dso = collections.Counter(), collections.Counter()
     jit_other = collections.Counter()
     for line in script.splitlines():
@@ -144,6 +157,7 @@ def main():
             i = bisect.bisect_right(starts, ip) - 1
             if i >= 0 and ip - runtime[i][0] < runtime[i][1]:
                 by_function[short_name(runtime[i][2])] += 1
+                at_offset[syms[runtime[i][2]][0] + ip - runtime[i][0]] += 1
             else:
                 jit_other[ip] += 1
         else:
@@ -162,6 +176,16 @@ def main():
     print("outside the JIT code:")
     for name, c in by_dso.most_common(8):
         print(f"  {100 * c / total:5.1f} %  {name}")
+    if a.lines:
+        offsets = list(at_offset)
+        by_line = collections.Counter()
+        lines = source_lines(os.path.join(work, "lib.o"), offsets)
+        for off, where in zip(offsets, lines, strict=True):
+            by_line[where.replace(os.getcwd() + os.sep, "")] += at_offset[off]
+        print(f"the {a.lines} hottest source lines (NUMBA_DEBUGINFO=1 build):")
+        for where, c in by_line.most_common(a.lines):
+            print(f"  {100 * c / total:5.1f} %  {where}")
+    shutil.rmtree(work, ignore_errors=True)
 
 
 if __name__ == "__main__":
