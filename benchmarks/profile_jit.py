@@ -146,6 +146,7 @@ def main():
     shutil.rmtree(CACHE, ignore_errors=True)
     starts = [r[0] for r in runtime]
     at_offset = collections.Counter()     # samples per object-file address (for --lines)
+    function_at = {}                      # and the function it lies in
     by_function, by_dso = collections.Counter(), collections.Counter()
     jit_other = collections.Counter()
     for line in script.splitlines():
@@ -157,7 +158,9 @@ def main():
             i = bisect.bisect_right(starts, ip) - 1
             if i >= 0 and ip - runtime[i][0] < runtime[i][1]:
                 by_function[short_name(runtime[i][2])] += 1
-                at_offset[syms[runtime[i][2]][0] + ip - runtime[i][0]] += 1
+                offset = syms[runtime[i][2]][0] + ip - runtime[i][0]
+                at_offset[offset] += 1
+                function_at[offset] = short_name(runtime[i][2])
             else:
                 jit_other[ip] += 1
         else:
@@ -181,6 +184,10 @@ def main():
         by_line = collections.Counter()
         lines = source_lines(os.path.join(work, "lib.o"), offsets)
         for off, where in zip(offsets, lines, strict=True):
+            if function_at[off].startswith("NRT_"):
+                # numba's runtime copies carry no line table of their own: addr2line names
+                # whatever line precedes them (seen: numba/np/arrayobj.py's np.empty)
+                where = f"{function_at[off]} (reference counting)"
             by_line[where.replace(os.getcwd() + os.sep, "")] += at_offset[off]
         print(f"the {a.lines} hottest source lines (NUMBA_DEBUGINFO=1 build):")
         for where, c in by_line.most_common(a.lines):
