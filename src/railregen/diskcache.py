@@ -10,7 +10,7 @@ versions that computed it), so that an edited or upgraded railregen never reads 
 one wrote. Entries live in a folder per kind and fingerprint; a kind keeps the folders of the
 :data:`KEEP_FINGERPRINTS` fingerprints used last and drops older ones when a new one starts
 (so the cache does not grow with every upgrade, and a few installs side by side share it).
-Entries are written atomically (temporary file, then rename), so that processes that build
+Entries are written atomically (:func:`railregen.io.atomic_write`), so that processes that build
 the same entry at once do not disturb each other; an unreadable entry is rebuilt and replaced,
 and a cache that cannot be written is skipped (the build's result is returned all the same).
 """
@@ -20,12 +20,13 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
-import tempfile
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+
+from railregen.io import atomic_write
 
 CACHE_ENV = "RAILREGEN_CACHE_DIR"
 """Environment variable: the cache folder, or ``off`` for no cache."""
@@ -99,14 +100,7 @@ def _store(path: Path, arrays: dict[str, np.ndarray]) -> None:
         if not path.parent.is_dir():
             path.parent.mkdir(parents=True, exist_ok=True)
             _prune(path.parent.parent, path.parent)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".partial")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **arrays)
-            os.replace(tmp, path)
-        except BaseException:
-            os.unlink(tmp)
-            raise
+        atomic_write(path, lambda fh: np.savez(fh, **arrays), binary=True)
     except OSError:         # read-only or full device: the cache is an optimisation only
         pass
 

@@ -33,7 +33,8 @@ def test_an_entry_is_built_once_then_read(cache):
     for name in first:
         assert first[name].tobytes() == second[name].tobytes()
     assert entry_path("demo", ("x", 0.1)).is_file()
-    assert not list(cache.rglob("*.partial"))          # no temporary file left
+    # no temporary file left (railregen.io.atomic_write's .<name>.*.tmp)
+    assert [p.suffix for p in cache.rglob("*") if p.is_file()] == [".npz"]
 
 
 def test_every_key_element_counts_floats_exactly(cache):
