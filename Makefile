@@ -8,6 +8,9 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
 NEWEST ?= .venv-newest
+# the suite on the machine's cores (pytest-xdist, at most 4 workers: each compiles numba's
+# kernels on a cold cache; tests balance by work stealing); PYTEST_PARALLEL= runs it serially
+PYTEST_PARALLEL ?= -n auto --maxprocesses 4 --dist worksteal
 
 .PHONY: demo test test-newest venv clean clean-cache
 
@@ -22,7 +25,7 @@ demo: $(BIN)/python
 test: $(BIN)/python
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[test]"
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(PYTEST_PARALLEL)
 
 # numba's caches: where numba, numpy and llvmlite are the versions of $(VENV) (as in CI while
 # no newer release exists), the newest run shares $(VENV)'s compiled kernels beside the sources
@@ -38,9 +41,9 @@ test-newest:
 	$(NEWEST)/bin/python -m pip list --format=freeze | grep -iE "^(numpy|scipy|numba|llvmlite|xarray|pandas|pydantic)=="
 	@if [ -x $(BIN)/python ] && [ "$$($(BIN)/python $(VERSIONS))" = "$$($(NEWEST)/bin/python $(VERSIONS))" ]; then \
 		echo "numba, numpy and llvmlite as in $(VENV): sharing its compiled kernels"; \
-		$(NEWEST)/bin/python -m pytest -q tests/unit; \
+		$(NEWEST)/bin/python -m pytest -q $(PYTEST_PARALLEL) tests/unit; \
 	else \
-		NUMBA_CACHE_DIR=$(abspath $(NEWEST))/numba-cache $(NEWEST)/bin/python -m pytest -q tests/unit; \
+		NUMBA_CACHE_DIR=$(abspath $(NEWEST))/numba-cache $(NEWEST)/bin/python -m pytest -q $(PYTEST_PARALLEL) tests/unit; \
 	fi
 
 clean:
