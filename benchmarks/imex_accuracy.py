@@ -14,7 +14,8 @@ subset with the tolerances is ``tests/reference/test_imex_reference.py``).
 Run: ``python benchmarks/imex_accuracy.py`` (2 000 m after a 200 m run-in, ≈ 9 min on one core;
 ``--quick``: 500 m, the three china-hsr cases and the track layer only; ``--step S``: the IMEX
 step ``S`` seconds instead of the default; ``--scheme NAME``: another IMEX pair,
-``solver.scheme``).
+``solver.scheme``; ``--band K``: the stick band factor ``solver.stick_band_factor``; ``--case
+TEXT``: only the cases whose label contains ``TEXT``, e.g. ``--case "8 PSRD, china"``).
 """
 
 import sys
@@ -82,12 +83,17 @@ def main():
     step = {"step": float(sys.argv[sys.argv.index("--step") + 1])} if "--step" in sys.argv else {}
     if "--scheme" in sys.argv:
         step["scheme"] = sys.argv[sys.argv.index("--scheme") + 1]
+    if "--band" in sys.argv:
+        step["stick_band_factor"] = float(sys.argv[sys.argv.index("--band") + 1])
+    only = sys.argv[sys.argv.index("--case") + 1] if "--case" in sys.argv else ""
     print(f"vertical model, IMEX {step or '(defaults)'} against TR-BDF2 rtol 1e-5, "
           f"{length:.0f} m after 200 m; largest deviation, %")
     print("| case | P_in | P_out | η | v_rms | F_rms | F_peak | carbody a | bogie a | wheelset a "
           "| N_MV | energy balance |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, case in cases(quick):
+        if only not in label:
+            continue
         start = time.perf_counter()
         a = summary(case, length, "auto", **step)
         b = summary(case, length, "reference", rtol=1e-5)
