@@ -22,8 +22,7 @@ import os
 import threading
 from collections import deque
 from collections.abc import Iterator
-from concurrent.futures import CancelledError, Executor, Future, ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
+from concurrent.futures import Executor, Future
 from contextlib import contextmanager
 
 from railregen.errors import RailregenInputError
@@ -56,21 +55,104 @@ class WorkerLost(RuntimeError):
     returned: a failure of the infrastructure, not of the call."""
 
 
+def _serve(conn, parent_pid: int) -> None:
+    """A local pool worker's loop (:class:`_Worker`): run each call that arrives on ``conn`` and
+    send its outcome back, ``("ok", result)`` or ``("error", exception)``; end at ``None`` or
+    when the pipe closes (the pool's process died)."""
+    init_local_worker(parent_pid)
+    while True:
+        try:
+            task = conn.recv()
+        except (EOFError, OSError):
+            return
+        if task is None:
+            return
+        fn, args, kwargs = task
+        try:
+            outcome = ("ok", fn(*args, **kwargs))
+        except BaseException as exc:  # noqa: BLE001 - handed back, as ProcessPoolExecutor does
+            outcome = ("error", exc)
+        try:
+            conn.send(outcome)
+        except Exception as exc:  # noqa: BLE001 - an outcome that cannot be pickled
+            conn.send(("error", RuntimeError(
+                f"cannot send the call's outcome back: {type(exc).__name__}: {exc}")))
+
+
+class _Worker:
+    """One worker process of a :class:`LocalPool` and the pipe to it, one call at a time.
+
+    The pool keeps only its own end of the pipe, so a worker that dies closes the pipe, even
+    halfway through sending a result: the call fails with :class:`WorkerLost`. (A one-process
+    :class:`~concurrent.futures.ProcessPoolExecutor`, used before, keeps its own copy of the
+    result queue's writing end: a worker killed while it sent a large result, a run's NetCDF
+    bytes, left half a message in the queue, and the pool waited for the rest forever;
+    ``test_worker_killed_while_it_sends_its_result_is_lost_not_waited_for``.)
+    """
+
+    def __init__(self, context):
+        self._conn, child = context.Pipe()
+        self._process = context.Process(target=_serve, args=(child, os.getpid()),
+                                        name="railregen-worker")
+        self._process.start()
+        child.close()
+
+    def submit(self, fn, args, kwargs) -> Future:
+        """Send the call to the worker; its future is set from a thread that waits for it."""
+        fut: Future = Future()
+        fut.set_running_or_notify_cancel()
+        threading.Thread(target=self._call, args=(fut, fn, args, kwargs),
+                         name="railregen-worker-call", daemon=True).start()
+        return fut
+
+    def _call(self, fut: Future, fn, args, kwargs) -> None:
+        try:
+            self._conn.send((fn, args, kwargs))  # pickles first: a pickling error sends nothing
+        except (EOFError, OSError):
+            fut.set_exception(self._lost())
+            return
+        except BaseException as exc:  # noqa: BLE001 - arguments that cannot be pickled
+            fut.set_exception(exc)
+            return
+        try:
+            status, value = self._conn.recv()
+        except (EOFError, OSError):
+            fut.set_exception(self._lost())
+            return
+        if status == "ok":
+            fut.set_result(value)
+        else:
+            fut.set_exception(value)
+
+    def _lost(self) -> WorkerLost:
+        self._process.join(timeout=10.0)
+        return WorkerLost(f"worker process died while running it (exit code "
+                          f"{self._process.exitcode})")
+
+    def close(self, wait: bool) -> None:
+        """Ask the worker to exit once its call (if any) is done; with ``wait``, join it."""
+        try:
+            self._conn.send(None)
+        except OSError:
+            pass  # it has died
+        if wait:
+            self._process.join()
+
+
 class LocalPool(Executor):
     """``workers`` local processes, each running one call at a time.
 
-    Each worker is a one-process :class:`~concurrent.futures.ProcessPoolExecutor` (a *slot*),
-    and calls wait here until a slot is free. So when a worker dies only the call it held
-    fails, with :class:`WorkerLost`, and the slot starts a fresh process for the next call;
-    one shared pool would instead break as a whole and fail every call in it
-    (``BrokenProcessPool``). Workers are initialised by
-    :func:`~railregen.sweep.worker.init_local_worker` (threads pinned, and exit when this
-    process dies).
+    Each worker is a process of its own (a *slot*, :class:`_Worker`), and calls wait here
+    until a slot is free. So when a worker dies only the call it held fails, with
+    :class:`WorkerLost`, and the slot starts a fresh process for the next call; one shared
+    pool would instead break as a whole and fail every call in it (``BrokenProcessPool``).
+    Workers are initialised by :func:`~railregen.sweep.worker.init_local_worker` (threads
+    pinned, and exit when this process dies).
     """
 
     def __init__(self, workers: int):
         self._max_workers = workers
-        self._slots: list[ProcessPoolExecutor | None] = [None] * workers
+        self._slots: list[_Worker | None] = [None] * workers
         self._busy = [False] * workers
         self._queue: deque = deque()
         self._cond = threading.Condition()
@@ -93,14 +175,12 @@ class LocalPool(Executor):
                 outer, fn, args, kwargs = self._queue.popleft()
                 if not outer.set_running_or_notify_cancel():
                     continue  # cancelled while it waited
-                if self._slots[i] is None:
-                    self._slots[i] = ProcessPoolExecutor(
-                        max_workers=1, mp_context=self._context,
-                        initializer=init_local_worker, initargs=(os.getpid(),))
                 self._busy[i] = True
                 try:
-                    inner = self._slots[i].submit(fn, *args, **kwargs)
-                except BaseException as exc:  # noqa: BLE001 - a broken or closed slot
+                    if self._slots[i] is None:
+                        self._slots[i] = _Worker(self._context)
+                    inner = self._slots[i].submit(fn, args, kwargs)
+                except BaseException as exc:  # noqa: BLE001 - a worker that cannot start
                     self._busy[i] = False
                     self._retire(i)
                     outer.set_exception(exc)
@@ -110,23 +190,20 @@ class LocalPool(Executor):
         self._cond.notify_all()
 
     def _retire(self, i: int) -> None:
-        pool, self._slots[i] = self._slots[i], None
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        worker, self._slots[i] = self._slots[i], None
+        if worker is not None:
+            worker.close(wait=False)
 
     def _finished(self, i: int, outer: Future, inner: Future) -> None:
-        exc = None if inner.cancelled() else inner.exception()
+        exc = inner.exception()
         with self._cond:
             self._busy[i] = False
-            if isinstance(exc, BrokenProcessPool):
+            if isinstance(exc, WorkerLost):
                 self._retire(i)
-                exc = WorkerLost(f"worker process died while running it ({exc})")
             if not self._shutdown:
                 self._dispatch()
             self._cond.notify_all()
-        if inner.cancelled():
-            outer.set_exception(CancelledError())  # outer is running: it cannot be cancelled
-        elif exc is not None:
+        if exc is not None:
             outer.set_exception(exc)
         else:
             outer.set_result(inner.result())
@@ -140,9 +217,9 @@ class LocalPool(Executor):
                 self._cond.wait_for(lambda: not self._queue and not any(self._busy))
             self._shutdown = True
             slots, self._slots = self._slots, [None] * self._max_workers
-        for pool in slots:
-            if pool is not None:
-                pool.shutdown(wait=wait, cancel_futures=cancel_futures)
+        for worker in slots:
+            if worker is not None:
+                worker.close(wait=wait)
 
 
 def local_pool(workers: int | None = None) -> LocalPool:

@@ -2,6 +2,7 @@
 driver takes its local workers with it, and resume uses no file it has not checked."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -13,7 +14,7 @@ import pytest
 import xarray as xr
 
 from railregen.sweep.engine import ATTEMPTS, run_sweep
-from railregen.sweep.executors import WorkerLost
+from railregen.sweep.executors import LocalPool, WorkerLost
 from railregen.sweep.spec import expand, load_sweep
 from railregen.sweep.store import leftover_files
 
@@ -72,6 +73,48 @@ def test_killed_pool_worker_costs_only_its_own_run(tmp_path, write_spec, same_ta
     same_table(reference.table, result.table)
     same_runs(tmp_path / "reference", tmp_path / "killed")
     assert leftover_files(tmp_path / "killed") == []
+
+
+def _marked_large_result(marker: str, size: int) -> bytes:
+    """A call that marks the moment it returns ``size`` bytes (sending them back takes a while:
+    a run's NetCDF bytes are megabytes)."""
+    data = bytes(size)
+    open(marker, "w").close()
+    return data
+
+
+def test_worker_killed_while_it_sends_its_result_is_lost_not_waited_for(tmp_path):
+    # before: a one-process ProcessPoolExecutor per slot kept its own copy of the result
+    # queue's writing end, so a worker killed halfway through sending its result (the OOM
+    # killer strikes at the peak memory, which sending is) left half a message there and the
+    # pool waited for the rest forever: the sweep hung (measured: killed 0.3 s into sending
+    # 400 MB, no outcome within 20 s). Kills before, during and after the send, on any machine
+    # speed: each call fails with WorkerLost (or had its whole result), none waits, and the
+    # slot's next worker runs the next call.
+    size = 300_000_000
+    outcomes = []
+    pool = LocalPool(1)
+    try:
+        for k, delay in enumerate((0.0, 0.05, 0.1, 0.2, 0.3, 0.5)):
+            marker = tmp_path / f"returned{k}"
+            fut = pool.submit(_marked_large_result, str(marker), size)
+            deadline = time.monotonic() + 120
+            while not marker.exists():
+                assert time.monotonic() < deadline and not fut.done(), fut
+                time.sleep(0.002)
+            time.sleep(delay)
+            if fut.done():
+                continue  # the result arrived before the kill: nothing to lose
+            _workers(os.getpid())[0].kill()
+            try:
+                outcomes.append(len(fut.result(timeout=60)))  # arrived just before the kill
+            except WorkerLost as exc:
+                assert "died while running it" in str(exc)
+                outcomes.append("lost")
+        assert "lost" in outcomes and set(outcomes) <= {"lost", size}, outcomes
+        assert pool.submit(len, b"abc").result(timeout=120) == 3
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def test_killed_driver_takes_its_workers_with_it(tmp_path, write_spec):
