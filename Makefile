@@ -9,8 +9,10 @@ VENV   ?= .venv
 BIN     = $(VENV)/bin
 NEWEST ?= .venv-newest
 # the suite on the machine's cores (pytest-xdist, at most 4 workers: each compiles numba's
-# kernels on a cold cache; tests balance by work stealing); PYTEST_PARALLEL= runs it serially
-PYTEST_PARALLEL ?= -n auto --maxprocesses 4 --dist worksteal
+# kernels on a cold cache); the tests of a file marked xdist_group (the README's and the
+# tutorial's commands, which build on each other's outputs) run on one worker in their order;
+# PYTEST_PARALLEL= runs the suite serially
+PYTEST_PARALLEL ?= -n auto --maxprocesses 4 --dist loadgroup
 
 .PHONY: demo test test-newest venv clean clean-cache
 

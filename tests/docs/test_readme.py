@@ -32,6 +32,10 @@ from typer.testing import CliRunner
 
 from railregen.cli import app
 
+# the commands build on each other's outputs in one folder: under pytest-xdist they run on one
+# worker, in this file's order (the Makefile's --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("readme")
+
 ROOT = Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
 runner = CliRunner()

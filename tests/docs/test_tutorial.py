@@ -23,6 +23,10 @@ from pathlib import Path
 import pytest
 from doc_commands import code_blocks, command_lines, run_command, work_folder
 
+# the commands build on each other's outputs in one folder: under pytest-xdist they run on one
+# worker, in this file's order (the Makefile's --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("tutorial")
+
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = ROOT / "docs" / "tutorial.md"
 
