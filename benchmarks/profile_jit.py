@@ -69,6 +69,20 @@ def symbols(asm: str, workdir: str) -> dict[str, tuple[int, int]]:
     return syms
 
 
+def _past_end_note(where: str) -> str:
+    """A note where ``file:line`` lies past the file's end: a line of a function numba inlined
+    into that file's function (seen: the damper kernels' lines under vehicle/vertical.py)."""
+    path, _, line = where.rpartition(":")
+    if not line.isdigit():
+        return ""
+    try:
+        with open(path) as f:
+            n = sum(1 for _ in f)
+    except OSError:
+        return ""
+    return "  (past the file's end: an inlined function's line)" if int(line) > n else ""
+
+
 def source_lines(obj: str, addresses: list[int]) -> list[str]:
     """``file:line`` of each object-file address (``addr2line`` on the assembled library)."""
     out = subprocess.run(["addr2line", "-e", obj, *[hex(a) for a in addresses]], check=True,
@@ -189,9 +203,11 @@ def main():
                 # whatever line precedes them (seen: numba/np/arrayobj.py's np.empty)
                 where = f"{function_at[off]} (reference counting)"
             by_line[where.replace(os.getcwd() + os.sep, "")] += at_offset[off]
-        print(f"the {a.lines} hottest source lines (NUMBA_DEBUGINFO=1 build):")
+        print(f"the {a.lines} hottest source lines (NUMBA_DEBUGINFO=1 build; code that numba "
+              "inlines itself, inline='always', keeps its line numbers under its caller's file "
+              "name, so check the line against the functions inlined there):")
         for where, c in by_line.most_common(a.lines):
-            print(f"  {100 * c / total:5.1f} %  {where}")
+            print(f"  {100 * c / total:5.1f} %  {where}{_past_end_note(where)}")
     shutil.rmtree(work, ignore_errors=True)
 
 
