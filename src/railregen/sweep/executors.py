@@ -125,7 +125,11 @@ class _Worker:
             fut.set_exception(value)
 
     def _lost(self) -> WorkerLost:
+        """The worker closed its pipe: it has died (or ends now); reap it."""
         self._process.join(timeout=10.0)
+        if self._process.is_alive():
+            self._process.kill()
+            self._process.join()
         return WorkerLost(f"worker process died while running it (exit code "
                           f"{self._process.exitcode})")
 
