@@ -114,7 +114,8 @@ def main():
     ap.add_argument("--law", default=None, help="creep law of the 3-D model")
     ap.add_argument("--lines", type=int, default=0,
                     help="also the N hottest source lines (compiled with NUMBA_DEBUGINFO=1, "
-                         "which changes the code a little; inlined code counts to its own line)")
+                         "which changes the code a little; inlined code counts to its own line "
+                         "number, under its caller's file name where numba inlined it)")
     a = ap.parse_args()
     missing = [t for t in ("perf", "as", "nm") if shutil.which(t) is None]
     if missing:
@@ -171,10 +172,11 @@ def main():
         if "perf-" in dso or "JIT" in dso:
             i = bisect.bisect_right(starts, ip) - 1
             if i >= 0 and ip - runtime[i][0] < runtime[i][1]:
-                by_function[short_name(runtime[i][2])] += 1
+                name = short_name(runtime[i][2])
+                by_function[name] += 1
                 offset = syms[runtime[i][2]][0] + ip - runtime[i][0]
                 at_offset[offset] += 1
-                function_at[offset] = short_name(runtime[i][2])
+                function_at[offset] = name
             else:
                 jit_other[ip] += 1
         else:
