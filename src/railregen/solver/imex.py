@@ -120,6 +120,46 @@ def explicit_stability_limit(a, b, c_imag):
     return abs(r)
 
 
+def split_oscillator_step(tableau, y, implicit_share, kinematics_implicit=True):
+    """One step's amplification matrix of an IMEX pair on the undamped oscillator
+    ``ẍ = −ω²x`` split between its parts (for the docs' analysis of moving the wheelset's
+    contact stiffness into the implicit part, docs/validation.md §5).
+
+    ``y = h·ω``; the share ``implicit_share`` (θ) of the stiffness ``ω²`` is taken by the
+    implicit tableau, the rest by the explicit one; ``kinematics_implicit``: the kinematic row
+    ``ẋ = v`` in the implicit part (else explicit). Stages ``Yᵢ = u + h·Σⱼ a_E,ij·A_E·Yⱼ +
+    h·Σⱼ a_I,ij·A_I·Yⱼ``, ``u_{n+1} = u + h·Σⱼ bⱼ·(A_E + A_I)·Yⱼ`` (Ascher, Ruuth & Spiteri
+    1997, eq. 2.2), with time in units of ``1/ω``. Returns the 2×2 matrix ``R`` with
+    ``[x, v/ω]_{n+1} = R·[x, v/ω]_n``; its eigenvalues ``|λ|·e^{±iφ}`` give the numerical
+    damping ratio ``−ln|λ|/y`` and the relative frequency error ``φ/y − 1``.
+    """
+    a_exp, a_imp, b, _ = tableau
+    kin = np.array([[0.0, 1.0], [0.0, 0.0]])
+    stiff = np.array([[0.0, 0.0], [-1.0, 0.0]])
+    a_i = implicit_share * stiff + (kin if kinematics_implicit else 0.0)
+    a_e = (1.0 - implicit_share) * stiff + (0.0 if kinematics_implicit else kin)
+    eye = np.eye(2)
+    stages = []
+    for i in range(b.shape[0]):
+        rhs = eye.copy()
+        for j in range(i):
+            rhs += y * (a_exp[i, j] * a_e + a_imp[i, j] * a_i) @ stages[j]
+        stages.append(np.linalg.solve(eye - y * a_imp[i, i] * a_i, rhs))
+    r = eye.copy()
+    for j in range(b.shape[0]):
+        r += y * b[j] * (a_e + a_i) @ stages[j]
+    return r
+
+
+def oscillator_errors(r):
+    """Numerical damping ratio and relative frequency error of a step matrix ``R`` of
+    :func:`split_oscillator_step` at ``y = h·ω``: ``(ζ_num·y, φ − y)`` as ``(−ln|λ|, φ)``,
+    from its eigenvalue ``λ = |λ|·e^{iφ}`` with ``φ > 0``."""
+    lam = np.linalg.eigvals(r)
+    lam = lam[np.argmax(lam.imag)]
+    return -math.log(abs(lam)), float(np.angle(lam))
+
+
 @njit(inline="always")
 def integrate_imex(sys_eval, motion, args, z0, t_out, ny, power_first, power_last, n_sub,
                    imp_state, imp_omega, imp_damper, dP, max_node_failures, tableau):

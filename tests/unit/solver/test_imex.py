@@ -143,3 +143,56 @@ def test_ars232_stability_limit_on_the_imaginary_axis_is_rk3s():
     r = np.array([imex.explicit_stability_limit(ae, b, v) for v in y])
     assert abs(y[np.argmax(r > 1.0 + 1e-12)] - np.sqrt(3.0)) < 0.02
     np.testing.assert_allclose(r, np.sqrt(1 - y**4 / 12 + y**6 / 36), rtol=1e-12)
+
+
+def _sdirk_stability(scheme, z):
+    # the implicit parts' stability functions in closed form (Hairer & Wanner, Solving ODEs II,
+    # §IV.6: an s-stage SDIRK of order s has R(z) = P(z)/(1 − γz)^s, P the truncation of
+    # (1 − γz)^s·e^z; L-stable: P of degree s − 1). Two stages, γ = 1 − 1/√2:
+    # (1 + (1 − 2γ)z)/(1 − γz)²; three, γ the root of 6γ³ − 18γ² + 9γ − 1:
+    # (1 + (1 − 3γ)z + (3γ² − 3γ + 1/2)z²)/(1 − γz)³
+    if scheme == "ars232":
+        g = imex.GAMMA2
+        return (1 + (1 - 2 * g) * z) / (1 - g * z) ** 2
+    g = imex.GAMMA
+    return (1 + (1 - 3 * g) * z + (3 * g * g - 3 * g + 0.5) * z * z) / (1 - g * z) ** 3
+
+
+def test_split_oscillator_step_reproduces_each_parts_closed_form_stability_function():
+    # all of the oscillator in the explicit part: the explicit polynomial at z = iy (RK4's for
+    # ARS(3,4,3), RK3's for ARS(2,3,2)); all in the implicit part: the SDIRK's
+    # closed form. The eigenvalue with positive phase is R(iy). (ARS(3,4,3)'s explicit
+    # coefficients are printed to 10 digits: its polynomial is RK4's to ~1e-10)
+    polys = {"ars343": ((1, 1, 1 / 2, 1 / 6, 1 / 24), 1e-9),
+             "ars232": ((1, 1, 1 / 2, 1 / 6), 1e-13)}
+    for scheme, (coef, tol) in polys.items():
+        tab = imex.SCHEMES[scheme]
+        for y in (0.1, 0.3, 0.57, 0.9):
+            z = 1j * y
+            lam = np.linalg.eigvals(imex.split_oscillator_step(tab, y, 0.0, False))
+            expect = sum(c * z**k for k, c in enumerate(coef))
+            assert np.min(np.abs(lam - expect)) < tol
+            lam = np.linalg.eigvals(imex.split_oscillator_step(tab, y, 1.0, True))
+            assert np.min(np.abs(lam - _sdirk_stability(scheme, z))) < 1e-13
+
+
+def test_contact_stiffness_in_the_implicit_part_trades_damping_for_a_frequency_error():
+    # the figures docs/validation.md §5 quotes at the wheelset mode, hω = 0.57 (0.5 ms):
+    # explicit ARS(2,3,2) damps (ζ_num 6.9e-3) and shifts little (+0.34 %); with the contact
+    # stiffness and the kinematics implicit, ζ_num 6.5e-4 but −1.28 % (the SDIRK2's
+    # z³ error constant 3γ² − 2γ³ − 1/6 times y²); ARS(3,4,3) explicit: 4.0e-4 and −0.08 %
+    y = 0.57
+
+    def errors(scheme, share, kin):
+        d, phi = imex.oscillator_errors(imex.split_oscillator_step(imex.SCHEMES[scheme], y,
+                                                                   share, kin))
+        return d / y, phi / y - 1.0
+
+    zeta, freq = errors("ars232", 0.0, False)
+    assert abs(zeta - 6.9e-3) < 0.05e-3 and abs(freq - 0.0034) < 0.00005
+    zeta, freq = errors("ars232", 1.0, True)
+    assert abs(zeta - 6.5e-4) < 0.05e-4 and abs(freq + 0.0128) < 0.00005
+    g = imex.GAMMA2
+    assert abs(freq + (3 * g * g - 2 * g**3 - 1 / 6) * y * y) < 0.1 * abs(freq)
+    zeta, freq = errors("ars343", 0.0, False)
+    assert abs(zeta - 4.0e-4) < 0.05e-4 and abs(freq + 0.0008) < 0.00005
