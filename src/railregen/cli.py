@@ -48,7 +48,12 @@ import numpy as np  # noqa: E402
 import typer  # noqa: E402
 
 from railregen import __version__  # noqa: E402
-from railregen.clitools import OverwriteOpt, guarded, record_sigint  # noqa: E402
+from railregen.clitools import (  # noqa: E402
+    OverwriteOpt,
+    guarded,
+    install_quiet_unraisable_hook,
+    record_sigint,
+)
 from railregen.errors import RailregenInputError  # noqa: E402
 
 
@@ -59,6 +64,7 @@ class RailregenTyper(typer.Typer):
     def __call__(self, *args, **kwargs):
         if signal.getsignal(signal.SIGINT) is _interrupted_at_start:
             signal.signal(signal.SIGINT, record_sigint)
+        install_quiet_unraisable_hook()
         if CONSOLE_SCRIPT:
             _gc_after_imports()
         try:

@@ -56,6 +56,35 @@ def is_interrupt(exc: BaseException) -> bool:
     return False
 
 
+class QuietAfterInterrupt:
+    """``sys.unraisablehook`` of the CLI (:func:`install_quiet_unraisable_hook`): after a
+    Ctrl-C (:func:`record_sigint`), or for a KeyboardInterrupt itself, an exception that
+    Python cannot raise (one in a finaliser) is not reported; anything else goes to the hook
+    that was installed before (Python's own, or a test runner's).
+
+    An object that Ctrl-C interrupted halfway through its construction is finalised later
+    with its attributes missing: a NetCDF file of h5netcdf raised ``AttributeError`` in its
+    ``close``, and Python printed ``Exception ignored in: … Traceback …`` beside the
+    command's one line (seen in CI, from a sweep worker; the workers now ignore Ctrl-C,
+    :func:`railregen.sweep.worker.init_local_worker`; this covers the CLI's own process).
+    """
+
+    def __init__(self, previous):
+        self.previous = previous
+
+    def __call__(self, unraisable) -> None:
+        if _SIGINT_SEEN or isinstance(unraisable.exc_value, KeyboardInterrupt):
+            return
+        self.previous(unraisable)
+
+
+def install_quiet_unraisable_hook() -> None:
+    """Put :class:`QuietAfterInterrupt` in front of the current ``sys.unraisablehook`` (once:
+    a second call in the same process changes nothing)."""
+    if not isinstance(sys.unraisablehook, QuietAfterInterrupt):
+        sys.unraisablehook = QuietAfterInterrupt(sys.unraisablehook)
+
+
 OUTPUT_DEVICE_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG)
 """Write errors of the output device that :func:`guarded` reports as one line."""
 

@@ -136,7 +136,9 @@ class StudyRunner:
         return self
 
     def __exit__(self, *exc):
-        self._stack.close()
+        # the exception goes to the executor's context too: a local pool left by Ctrl-C or an
+        # error is aborted, not waited for (railregen.sweep.executors.open_executor)
+        return self._stack.__exit__(*exc)
 
     def executor(self):
         if self._executor is None:

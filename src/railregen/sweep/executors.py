@@ -133,6 +133,12 @@ class _Worker:
         return WorkerLost(f"worker process died while running it (exit code "
                           f"{self._process.exitcode})")
 
+    def kill(self) -> None:
+        """End the worker now, its call abandoned (the call's future gets
+        :class:`WorkerLost`)."""
+        self._process.kill()
+        self._process.join()
+
     def close(self, wait: bool) -> None:
         """Ask the worker to exit once its call (if any) is done; with ``wait``, join it."""
         try:
@@ -225,6 +231,21 @@ class LocalPool(Executor):
             if worker is not None:
                 worker.close(wait=wait)
 
+    def abort(self) -> None:
+        """End the pool now: queued calls cancelled, every worker killed, its call abandoned
+        (what a sweep that stops, at Ctrl-C or on an error, does with its unfinished runs;
+        :func:`open_executor`). The workers ignore Ctrl-C themselves
+        (:func:`~railregen.sweep.worker.init_local_worker`), so the sweep process does not
+        wait for their runs to end."""
+        with self._cond:
+            while self._queue:
+                self._queue.popleft()[0].cancel()
+            self._shutdown = True
+            slots, self._slots = self._slots, [None] * self._max_workers
+        for worker in slots:
+            if worker is not None:
+                worker.kill()
+
 
 def local_pool(workers: int | None = None) -> LocalPool:
     """:class:`LocalPool` of ``workers`` (default: every local core), threads pinned per
@@ -283,7 +304,9 @@ def check_executor_options(workers: int | None, scheduler: str | None) -> None:
 def open_executor(workers: int | None = None, scheduler: str | None = None
                   ) -> Iterator[Executor]:
     """The executor the CLI options select: Dask with ``scheduler``, in this process with
-    ``workers == 0``, else a local process pool of ``workers`` (default: all cores)."""
+    ``workers == 0``, else a local process pool of ``workers`` (default: all cores). A local
+    pool left by an exception (Ctrl-C, an error) is aborted (:meth:`LocalPool.abort`), one
+    left normally shut down once its calls are done."""
     check_executor_options(workers, scheduler)
     if scheduler is not None:
         with dask_executor(scheduler) as ex:
@@ -295,5 +318,8 @@ def open_executor(workers: int | None = None, scheduler: str | None = None
     pool = local_pool(workers)
     try:
         yield pool
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    except BaseException:
+        # Ctrl-C or an error ends the sweep: its unfinished runs are not waited for
+        pool.abort()
+        raise
+    pool.shutdown(wait=True, cancel_futures=True)

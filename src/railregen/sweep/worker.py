@@ -7,6 +7,7 @@ import it (for its initializer) and pin the thread pools before numpy or numba a
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import threading
 import time
@@ -74,9 +75,21 @@ def watch_parent(parent_pid: int, interval: float = PARENT_POLL_S) -> None:
 
 
 def init_local_worker(parent_pid: int) -> None:
-    """Initializer of a local pool worker: :func:`pin_threads`, then :func:`watch_parent`."""
+    """Initializer of a local pool worker: :func:`pin_threads`, :func:`watch_parent`, and
+    Ctrl-C ignored.
+
+    A terminal's Ctrl-C reaches the whole process group, the workers too. It is the sweep
+    process's to handle: it ends the sweep and kills the workers
+    (:meth:`railregen.sweep.executors.LocalPool.abort`), whose runs are unfinished and kept
+    nowhere. A worker that took the KeyboardInterrupt itself printed tracebacks of its own on
+    the shared stderr. One was the half-built NetCDF writer of the run it was encoding, which
+    Python reports from the object's finaliser (``Exception ignored in: <h5netcdf …>``; seen in
+    CI, ``test_ctrl_c_during_a_study_keeps_the_finished_runs``). An idle worker, interrupted
+    while it waited for its next call, printed its process's traceback.
+    """
     pin_threads()
     watch_parent(parent_pid)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def warm_up() -> None:

@@ -240,3 +240,29 @@ def test_only_dead_runs_staging_folders_are_removed(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         ".other.x.partial", ".out.alive.partial", ".out.elsewhere.partial",
         ".out.unknown.partial"]
+
+
+def test_after_ctrl_c_unraisable_exceptions_are_not_reported(monkeypatch):
+    # an object that Ctrl-C interrupted halfway through its construction is finalised with
+    # its attributes missing (h5netcdf's writer: AttributeError in close): Python's report of
+    # it, "Exception ignored in: … Traceback", must not follow the command's one line
+    import types
+
+    from railregen import clitools
+
+    seen = []
+    hook = clitools.QuietAfterInterrupt(seen.append)
+    late = types.SimpleNamespace(exc_value=AttributeError("'File' object has no attribute"))
+    hook(late)
+    assert seen == [late]  # before any Ctrl-C: reported as before
+    hook(types.SimpleNamespace(exc_value=KeyboardInterrupt()))
+    assert seen == [late]
+    monkeypatch.setattr(clitools, "_SIGINT_SEEN", True)
+    hook(late)
+    assert seen == [late]
+    # installed once in front of whatever hook is there
+    monkeypatch.setattr(sys, "unraisablehook", seen.append)
+    clitools.install_quiet_unraisable_hook()
+    clitools.install_quiet_unraisable_hook()
+    assert isinstance(sys.unraisablehook, clitools.QuietAfterInterrupt)
+    assert sys.unraisablehook.previous == seen.append

@@ -117,6 +117,66 @@ def test_worker_killed_while_it_sends_its_result_is_lost_not_waited_for(tmp_path
         pool.shutdown(wait=False, cancel_futures=True)
 
 
+def _sigint_ignored() -> bool:
+    return signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+
+
+def _sleep_then_pid(marker: str, seconds: float) -> int:
+    open(marker, "w").close()
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def _busy_worker(ex, tmp_path, seconds=60.0):
+    """Submit a call that sleeps ``seconds`` to ``ex``; once it runs, its future and worker."""
+    marker = tmp_path / "running"
+    fut = ex.submit(_sleep_then_pid, str(marker), seconds)
+    deadline = time.monotonic() + 120
+    while not marker.exists():
+        assert time.monotonic() < deadline and not fut.done(), fut
+        time.sleep(0.01)
+    (worker,) = _workers(os.getpid())
+    return fut, worker
+
+
+def test_pool_workers_leave_ctrl_c_to_the_sweep_which_kills_them(tmp_path):
+    # a terminal's Ctrl-C reaches every process of the group. A worker that took the
+    # KeyboardInterrupt itself printed tracebacks of its own on the shared stderr (once in CI:
+    # h5netcdf's half-built writer, reported from its finaliser, beside "interrupted; 1
+    # finished runs kept"); so a worker ignores SIGINT, and the sweep process, leaving its
+    # executor by the exception, kills the workers instead of waiting for their runs
+    from railregen.sweep.executors import open_executor
+
+    start = None
+    with pytest.raises(KeyboardInterrupt):
+        with open_executor(workers=1) as ex:
+            assert ex.submit(_sigint_ignored).result(timeout=120) is True
+            fut, worker = _busy_worker(ex, tmp_path)
+            worker.send_signal(signal.SIGINT)
+            time.sleep(0.5)
+            assert worker.is_running() and not fut.done()  # the signal changed nothing
+            start = time.monotonic()
+            raise KeyboardInterrupt
+    assert time.monotonic() - start < 10.0  # not the 60 s the call had left
+    assert not worker.is_running() or worker.status() == psutil.STATUS_ZOMBIE
+    assert isinstance(fut.exception(timeout=10), WorkerLost)
+
+
+def test_a_study_left_by_an_exception_does_not_wait_for_its_runs(tmp_path):
+    # the study's runner passes the exception on to its executor (it had closed its contexts
+    # as if they ended normally: the pool waited for the workers' runs to finish)
+    from railregen.studies.common import StudyRunner
+
+    start = None
+    with pytest.raises(RuntimeError, match="stop"):
+        with StudyRunner("psrd", tmp_path / "study", "smoke", None, workers=1) as runner:
+            _, worker = _busy_worker(runner.executor(), tmp_path)
+            start = time.monotonic()
+            raise RuntimeError("stop")
+    assert time.monotonic() - start < 10.0
+    assert not worker.is_running() or worker.status() == psutil.STATUS_ZOMBIE
+
+
 def test_killed_driver_takes_its_workers_with_it(tmp_path, write_spec):
     # before: both workers stayed alive (and idle) after the sweep process died
     spec = write_spec(FOUR)
