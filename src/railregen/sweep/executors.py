@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import threading
 from collections import deque
 from collections.abc import Iterator
@@ -79,6 +80,30 @@ def _serve(conn, parent_pid: int) -> None:
                 f"cannot send the call's outcome back: {type(exc).__name__}: {exc}")))
 
 
+@contextmanager
+def _sigint_blocked():
+    """SIGINT blocked in the calling thread for the block (POSIX; elsewhere a no-op).
+
+    A process started in the block inherits the blocked signal across its ``exec``, so a
+    spawned worker takes no Ctrl-C even while it imports, before its initializer ignores
+    SIGINT (:func:`~railregen.sweep.worker.init_local_worker`). This process loses none: a
+    Ctrl-C that arrives meanwhile goes to another thread or waits until the block ends.
+    """
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    # the resource tracker, started with the first spawned process, unblocks SIGINT after
+    # starting itself (multiprocessing.resource_tracker.ensure_running): started first
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 class _Worker:
     """One worker process of a :class:`LocalPool` and the pipe to it, one call at a time.
 
@@ -94,7 +119,8 @@ class _Worker:
         self._conn, child = context.Pipe()
         self._process = context.Process(target=_serve, args=(child, os.getpid()),
                                         name="railregen-worker")
-        self._process.start()
+        with _sigint_blocked():
+            self._process.start()
         child.close()
 
     def submit(self, fn, args, kwargs) -> Future:

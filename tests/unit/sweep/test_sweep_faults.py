@@ -118,7 +118,10 @@ def test_worker_killed_while_it_sends_its_result_is_lost_not_waited_for(tmp_path
 
 
 def _sigint_ignored() -> bool:
-    return signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    """Ignored in Python, and blocked since the worker's start (it imports before it can
+    ignore anything)."""
+    return (signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            and signal.SIGINT in signal.pthread_sigmask(signal.SIG_BLOCK, []))
 
 
 def _sleep_then_pid(marker: str, seconds: float) -> int:
