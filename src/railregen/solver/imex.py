@@ -152,9 +152,9 @@ def split_oscillator_step(tableau, y, implicit_share, kinematics_implicit=True):
 
 
 def oscillator_errors(r):
-    """Numerical damping ratio and relative frequency error of a step matrix ``R`` of
-    :func:`split_oscillator_step` at ``y = h·ω``: ``(ζ_num·y, φ − y)`` as ``(−ln|λ|, φ)``,
-    from its eigenvalue ``λ = |λ|·e^{iφ}`` with ``φ > 0``."""
+    """``(−ln|λ|, φ)`` of the eigenvalue ``λ = |λ|·e^{iφ}``, ``φ > 0``, of a step matrix ``R``
+    of :func:`split_oscillator_step` at ``y = h·ω``: the numerical damping ratio is
+    ``−ln|λ|/y``, the relative frequency error ``φ/y − 1``."""
     lam = np.linalg.eigvals(r)
     lam = lam[np.argmax(lam.imag)]
     return -math.log(abs(lam)), float(np.angle(lam))

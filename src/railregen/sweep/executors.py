@@ -154,8 +154,7 @@ class _Worker:
         """The worker closed its pipe: it has died (or ends now); reap it."""
         self._process.join(timeout=10.0)
         if self._process.is_alive():
-            self._process.kill()
-            self._process.join()
+            self.kill()
         return WorkerLost(f"worker process died while running it (exit code "
                           f"{self._process.exitcode})")
 
@@ -244,18 +243,22 @@ class LocalPool(Executor):
         else:
             outer.set_result(inner.result())
 
-    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+    def _take_workers(self, cancel_queued: bool, wait: bool) -> list[_Worker]:
+        """Shut the pool: queued calls cancelled (``cancel_queued``), with ``wait`` the running
+        ones waited for; returns its workers, which the pool no longer holds."""
         with self._cond:
-            if cancel_futures:
+            if cancel_queued:
                 while self._queue:
                     self._queue.popleft()[0].cancel()
             if wait:
                 self._cond.wait_for(lambda: not self._queue and not any(self._busy))
             self._shutdown = True
             slots, self._slots = self._slots, [None] * self._max_workers
-        for worker in slots:
-            if worker is not None:
-                worker.close(wait=wait)
+        return [w for w in slots if w is not None]
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        for worker in self._take_workers(cancel_futures, wait):
+            worker.close(wait=wait)
 
     def abort(self) -> None:
         """End the pool now: queued calls cancelled, every worker killed, its call abandoned
@@ -263,14 +266,8 @@ class LocalPool(Executor):
         :func:`open_executor`). The workers ignore Ctrl-C themselves
         (:func:`~railregen.sweep.worker.init_local_worker`), so the sweep process does not
         wait for their runs to end."""
-        with self._cond:
-            while self._queue:
-                self._queue.popleft()[0].cancel()
-            self._shutdown = True
-            slots, self._slots = self._slots, [None] * self._max_workers
-        for worker in slots:
-            if worker is not None:
-                worker.kill()
+        for worker in self._take_workers(cancel_queued=True, wait=False):
+            worker.kill()
 
 
 def local_pool(workers: int | None = None) -> LocalPool:
